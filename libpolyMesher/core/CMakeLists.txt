@@ -1,0 +1,1 @@
+pm_module(core LIBS TBB::tbb ZLIB::ZLIB Threads::Threads)

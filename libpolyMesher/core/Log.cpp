@@ -1,0 +1,100 @@
+#include "core/Log.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <streambuf>
+
+namespace pm
+{
+namespace
+{
+class NullBuffer : public std::streambuf
+{
+protected:
+    int overflow(int c) override { return c; }
+};
+
+NullBuffer nullBuffer;
+std::ostream nullStream(&nullBuffer);
+bool quietInfo = false;
+std::atomic<std::int64_t> nWarnings{0};
+std::mutex outputMutex;
+} // namespace
+
+std::ostream& info() { return quietInfo ? nullStream : std::cout; }
+
+void setInfoQuiet(bool quiet) { quietInfo = quiet; }
+
+void warning(const std::string& message)
+{
+    ++nWarnings;
+    std::lock_guard<std::mutex> lock(outputMutex);
+    std::cout.flush();
+    std::cerr << "--> polyMesher Warning : " << message << '\n';
+}
+
+std::int64_t warningCount() { return nWarnings.load(); }
+
+std::int64_t peakMemoryBytes()
+{
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return static_cast<std::int64_t>(usage.ru_maxrss) * 1024; // Linux reports KiB
+}
+
+std::string formatBytes(std::int64_t bytes)
+{
+    const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
+    double value = static_cast<double>(bytes);
+    int unit = 0;
+    while (value >= 1024.0 && unit < 4)
+    {
+        value /= 1024.0;
+        ++unit;
+    }
+    char text[64];
+    std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", value, units[unit]);
+    return text;
+}
+
+Progress::Progress(std::string what, std::int64_t total, std::int64_t minTotal)
+    : what_(std::move(what)), total_(total), active_(total >= minTotal && !quietInfo)
+{
+    if (active_)
+    {
+        std::lock_guard<std::mutex> lock(outputMutex);
+        std::cout << "    " << what_ << ":" << std::flush;
+    }
+}
+
+Progress::~Progress()
+{
+    if (active_)
+    {
+        std::lock_guard<std::mutex> lock(outputMutex);
+        std::cout << " done" << std::endl;
+    }
+}
+
+void Progress::advance(std::int64_t n)
+{
+    if (!active_) return;
+    const std::int64_t done = done_.fetch_add(n) + n;
+    const int tenths = static_cast<int>(std::min<std::int64_t>(10, done * 10 / total_));
+    int printed = printedTenths_.load();
+    while (tenths > printed)
+    {
+        if (printedTenths_.compare_exchange_weak(printed, tenths))
+        {
+            std::lock_guard<std::mutex> lock(outputMutex);
+            std::cout << ' ' << tenths * 10 << '%' << std::flush;
+            break;
+        }
+    }
+}
+} // namespace pm

@@ -1,0 +1,1 @@
+pm_module(fitting DEPENDS core geometry mesh quality surface morph)

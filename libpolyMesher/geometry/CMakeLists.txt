@@ -1,0 +1,1 @@
+pm_module(geometry DEPENDS core LIBS Eigen3::Eigen)

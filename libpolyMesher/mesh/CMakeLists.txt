@@ -1,0 +1,1 @@
+pm_module(mesh DEPENDS core geometry)

@@ -1,0 +1,1 @@
+pm_module(morph DEPENDS core geometry mesh dual)

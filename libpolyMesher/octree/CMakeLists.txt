@@ -1,0 +1,1 @@
+pm_module(octree DEPENDS core geometry surface)

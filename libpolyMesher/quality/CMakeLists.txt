@@ -1,0 +1,1 @@
+pm_module(quality DEPENDS core geometry mesh)

@@ -1,0 +1,62 @@
+// SurfaceSearch: the geometric queries the octree and the boundary fitting ask
+// millions of times (nearest point, box and segment intersection, triangles within a
+// radius), answered by a bounding-volume hierarchy over the triangles. Built once;
+// every query is const and safe to call from many threads at once.
+#pragma once
+
+#include <vector>
+
+#include "surface/TriSurface.hpp"
+
+namespace pm
+{
+struct NearestHit
+{
+    label triangle = noLabel; // noLabel if nothing within the search radius
+    label patch = noLabel;
+    Point point = Point::Zero();
+    double distanceSqr = 0.0;
+    bool hit() const { return triangle != noLabel; }
+};
+
+struct SegmentHit
+{
+    label triangle = noLabel;
+    double t = 0.0; // position along the segment, 0..1
+    Point point = Point::Zero();
+};
+
+class SurfaceSearch
+{
+public:
+    // The surface must outlive the search.
+    explicit SurfaceSearch(const TriSurface& surface);
+    ~SurfaceSearch();
+    SurfaceSearch(const SurfaceSearch&) = delete;
+    SurfaceSearch& operator=(const SurfaceSearch&) = delete;
+
+    const TriSurface& surface() const { return surface_; }
+
+    // Nearest point on the surface within sqrt(maxDistanceSqr).
+    NearestHit nearest(const Point& p, double maxDistanceSqr = GREAT * GREAT) const;
+    // Nearest point among triangles of one patch only (patch >= 0).
+    NearestHit nearestOnPatch(const Point& p, label patch, double maxDistanceSqr = GREAT * GREAT) const;
+
+    // Does any triangle intersect the closed box? (exact separating-axis test)
+    bool intersectsBox(const BoundBox& box) const;
+    // Every triangle intersecting the box (appended to out, sorted ascending).
+    void trianglesInBox(const BoundBox& box, std::vector<label>& out) const;
+    // Triangles within radius of p (appended, sorted ascending).
+    void trianglesWithinRadius(const Point& p, double radius, std::vector<label>& out) const;
+
+    // First intersection along a -> b, and all of them (sorted by t).
+    SegmentHit firstIntersection(const Point& a, const Point& b) const;
+    void allIntersections(const Point& a, const Point& b, std::vector<SegmentHit>& out) const;
+
+private:
+    struct Node;
+    const TriSurface& surface_;
+    std::vector<Node> nodes_;
+    std::vector<label> order_; // triangle indices in leaf order
+};
+} // namespace pm

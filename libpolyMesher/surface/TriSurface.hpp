@@ -1,0 +1,43 @@
+// TriSurface: a surface triangulation exactly as the user gave it, in flat arrays:
+// points, triangles, a patch index per triangle, patch names and types. Duplicate,
+// degenerate and non-manifold triangles are kept; only coincident points are merged.
+// Feature edges given by the file (FMS) travel with it.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/Types.hpp"
+#include "geometry/Vector.hpp"
+
+namespace pm
+{
+struct SurfacePatch
+{
+    std::string name;
+    std::string type = "patch";
+};
+
+// A named subset of triangles, edges or points (FMS subsets).
+struct SurfaceSubset
+{
+    std::string name;
+    std::vector<label> items;
+};
+
+class TriSurface
+{
+public:
+    std::vector<Point> points;
+    std::vector<std::array<label, 3>> triangles;
+    std::vector<label> trianglePatch; // one per triangle
+    std::vector<SurfacePatch> patches;
+    std::vector<std::array<label, 2>> featureEdges; // point pairs, as given by the file
+    std::vector<SurfaceSubset> faceSubsets, pointSubsets, edgeSubsets;
+
+    label nPoints() const { return static_cast<label>(points.size()); }
+    label nTriangles() const { return static_cast<label>(triangles.size()); }
+    BoundBox bounds() const;
+};
+} // namespace pm

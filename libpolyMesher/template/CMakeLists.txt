@@ -1,0 +1,1 @@
+pm_module(template DEPENDS core geometry mesh octree)
