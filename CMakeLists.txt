@@ -1,6 +1,10 @@
 # polyMesher: inside-out polyhedral mesher writing OpenFOAM polyMesh.
 cmake_minimum_required(VERSION 3.24)
-project(polyMesher VERSION 0.1.0 LANGUAGES CXX)
+# The version is written once, in core/Version.hpp.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/libpolyMesher/core/Version.hpp versionLine
+     REGEX "polyMesherVersionString = \"[0-9.]+\"")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" PM_VERSION "${versionLine}")
+project(polyMesher VERSION ${PM_VERSION} LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -40,7 +44,10 @@ find_package(Threads REQUIRED)
 include(cmake/polyMesherModule.cmake)
 
 add_subdirectory(libpolyMesher)
-add_subdirectory(utilities)
+if(NOT POLYMESHER_FUZZ)
+  add_subdirectory(utilities)
+  add_subdirectory(bench)
+endif()
 
 if(POLYMESHER_TESTS OR POLYMESHER_FUZZ)
   enable_testing()

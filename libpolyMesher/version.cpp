@@ -1,5 +1,8 @@
-// The shared library's own symbol: its version, printed in every utility's banner.
+// The shared library's own symbol: its version (core/Version.hpp is the one place it
+// is written; CMake reads it from there too).
+#include "core/Version.hpp"
+
 namespace pm
 {
-const char* polyMesherVersion() { return "0.1.0"; }
+const char* polyMesherVersion() { return polyMesherVersionString; }
 } // namespace pm

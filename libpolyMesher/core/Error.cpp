@@ -7,9 +7,16 @@ namespace
 std::string composeWhat(const std::string& message, const std::string& file, int line)
 {
     if (file.empty()) return message;
-    std::string where = file;
-    if (line > 0) where += ":" + std::to_string(line);
-    return where + ": " + message;
+    // Appended piecewise: GCC 12 warns (-Wrestrict, falsely) about chained operator+.
+    std::string what = file;
+    if (line > 0)
+    {
+        what += ':';
+        what += std::to_string(line);
+    }
+    what += ": ";
+    what += message;
+    return what;
 }
 } // namespace
 
@@ -19,7 +26,10 @@ FatalError::FatalError(const std::string& message, std::string file, int line)
 {
 }
 
-void fatal(const std::string& message) { throw FatalError(message); }
+void fatal(const std::string& message)
+{
+    throw FatalError(message);
+}
 
 void fatalIn(const std::string& file, int line, const std::string& message)
 {
