@@ -1,1 +1,1 @@
-pm_module(mesh DEPENDS core geometry)
+pm_module(mesh DEPENDS core geometry LIBS TBB::tbb ZLIB::ZLIB)

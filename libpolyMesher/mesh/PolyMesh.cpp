@@ -34,7 +34,8 @@ label PolyMesh::whichPatch(label f) const
     return -1;
 }
 
-void PolyMesh::cellFaces(std::vector<label>& cellFaceOffsets, std::vector<label>& cellFaceList) const
+void PolyMesh::cellFaces(std::vector<label>& cellFaceOffsets,
+                         std::vector<label>& cellFaceList) const
 {
     const label nC = nCells();
     cellFaceOffsets.assign(nC + 1, 0);

@@ -29,7 +29,7 @@ struct Patch
 struct Zone
 {
     std::string name;
-    std::vector<label> items; // cells, faces or points
+    std::vector<label> items;  // cells, faces or points
     std::vector<bool> flipMap; // faceZones only
 };
 
@@ -39,7 +39,7 @@ public:
     std::vector<Point> points;
     std::vector<label> faceOffsets{0}; // face f is faceVertices[faceOffsets[f] .. faceOffsets[f+1])
     std::vector<label> faceVertices;
-    std::vector<label> owner; // one per face
+    std::vector<label> owner;     // one per face
     std::vector<label> neighbour; // one per internal face
     std::vector<Patch> patches;
     std::vector<Zone> cellZones;
