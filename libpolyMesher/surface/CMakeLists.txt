@@ -1,1 +1,1 @@
-pm_module(surface DEPENDS core geometry mesh LIBS OpenMeshCore)
+pm_module(surface DEPENDS core geometry LIBS OpenMeshCore)

@@ -40,7 +40,8 @@ public:
     // Nearest point on the surface within sqrt(maxDistanceSqr).
     NearestHit nearest(const Point& p, double maxDistanceSqr = GREAT * GREAT) const;
     // Nearest point among triangles of one patch only (patch >= 0).
-    NearestHit nearestOnPatch(const Point& p, label patch, double maxDistanceSqr = GREAT * GREAT) const;
+    NearestHit nearestOnPatch(const Point& p, label patch,
+                              double maxDistanceSqr = GREAT * GREAT) const;
 
     // Does any triangle intersect the closed box? (exact separating-axis test)
     bool intersectsBox(const BoundBox& box) const;
@@ -53,10 +54,42 @@ public:
     SegmentHit firstIntersection(const Point& a, const Point& b) const;
     void allIntersections(const Point& a, const Point& b, std::vector<SegmentHit>& out) const;
 
+    // Bounding box of all triangles (empty box for an empty surface).
+    BoundBox bounds() const;
+    label nNodes() const { return static_cast<label>(nodes_.size()); }
+
+    // Brute-force versions of the queries (every triangle), the oracle for the tests
+    // and the baseline of bench/surfaceSearch.
+    NearestHit nearestBruteForce(const Point& p, double maxDistanceSqr = GREAT * GREAT) const;
+    void trianglesInBoxBruteForce(const BoundBox& box, std::vector<label>& out) const;
+
+    // Leaf size of the hierarchy: at most this many triangles per leaf.
+    static constexpr int leafSize = 4;
+
+    // The nodes: a box, then either a leaf (first triangle in order_, count > 0) or
+    // an inner node (count == 0, children at index+1 and at `second`). Public so the
+    // layout is documented; not for use outside SurfaceSearch.
+    struct Node
+    {
+        double lo[3], hi[3];
+        label first; // leaf: first position in order_; inner: index of second child
+        label count; // leaf: number of triangles; 0 for an inner node
+    };
+
 private:
-    struct Node;
+    // Triangle corners stored in leaf order, so a leaf's triangles are contiguous.
+    struct Corners
+    {
+        Point a, b, c;
+    };
+    template <class Visit> void visitBox(const BoundBox& box, Visit&& visit) const;
+    NearestHit nearestImpl(const Point& p, double maxDistanceSqr, label patch) const;
+    label build(label first, label last, std::vector<Point>& centres, std::vector<BoundBox>& boxes,
+                int depth);
+
     const TriSurface& surface_;
     std::vector<Node> nodes_;
-    std::vector<label> order_; // triangle indices in leaf order
+    std::vector<label> order_;     // triangle indices in leaf order
+    std::vector<Corners> corners_; // corners of order_[i]
 };
 } // namespace pm

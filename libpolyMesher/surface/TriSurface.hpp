@@ -38,6 +38,25 @@ public:
 
     label nPoints() const { return static_cast<label>(points.size()); }
     label nTriangles() const { return static_cast<label>(triangles.size()); }
+    label nPatches() const { return static_cast<label>(patches.size()); }
     BoundBox bounds() const;
+
+    // Index of the patch with this name, or noLabel.
+    label findPatch(const std::string& name) const;
+    // Index of the patch with this name, appended (type "patch") if absent.
+    label findOrAddPatch(const std::string& name);
+    // Triangles per patch.
+    std::vector<label> patchSizes() const;
+
+    // Area-weighted normal (half the cross product, zero for a degenerate triangle),
+    // centroid and area of triangle t.
+    Vector areaNormal(label t) const;
+    Point centre(label t) const;
+    double area(label t) const { return areaNormal(t).norm(); }
 };
+
+// Merges points closer than relTol times the bounding-box diagonal and renumbers the
+// triangles and feature edges. Deterministic: each point maps to the lowest-numbered
+// kept point within the tolerance. Returns the number of points removed.
+label mergeCoincidentPoints(TriSurface& surface, double relTol = 1e-9);
 } // namespace pm

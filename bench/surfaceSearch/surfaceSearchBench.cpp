@@ -1,0 +1,141 @@
+// Nearest-point queries per second: SurfaceSearch (BVH) on 1 and all threads against
+// brute force over every triangle, on the largest surface in ../shared/cases (or the
+// file given). Queries: points near the surface (what the octree and the fitting ask)
+// and points spread over the bounding box.
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
+#include "core/Log.hpp"
+#include "surface/SurfaceIO.hpp"
+#include "surface/SurfaceSearch.hpp"
+
+using namespace pm;
+namespace fs = std::filesystem;
+
+namespace
+{
+fs::path largestSharedSurface()
+{
+    fs::path best;
+    std::uintmax_t size = 0;
+    const fs::path cases = fs::path(PM_SHARED_DIR) / "cases";
+    if (!fs::exists(cases)) return best;
+    for (const auto& e : fs::recursive_directory_iterator(cases))
+    {
+        const std::string ext = e.path().extension().string();
+        if (e.is_regular_file() && (ext == ".stl" || ext == ".obj" || ext == ".fms") &&
+            e.file_size() > size)
+        {
+            size = e.file_size();
+            best = e.path();
+        }
+    }
+    return best;
+}
+
+// Queries per second of f over the points, with `threads` threads; cpuRate is per
+// second of CPU time (all threads), which a loaded machine distorts much less.
+template <class F>
+double rate(const std::vector<Point>& pts, int threads, F&& f, double& checksum,
+            double* cpuRate = nullptr)
+{
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    std::vector<double> d(pts.size());
+    Timer t;
+    const std::clock_t c0 = std::clock();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, pts.size(), 1024),
+                      [&](const tbb::blocked_range<size_t>& r)
+                      {
+                          for (size_t i = r.begin(); i != r.end(); ++i) d[i] = f(pts[i]);
+                      });
+    const double s = t.seconds();
+    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (cpuRate) *cpuRate = cpu > 0 ? pts.size() / cpu : 0.0;
+    checksum = 0;
+    for (double x : d) checksum += x;
+    return pts.size() / s;
+}
+std::string loadAverage()
+{
+    std::FILE* f = std::fopen("/proc/loadavg", "r");
+    char buf[128] = "unknown";
+    if (f)
+    {
+        if (!std::fgets(buf, sizeof(buf), f)) std::snprintf(buf, sizeof(buf), "unknown");
+        std::fclose(f);
+    }
+    std::string s(buf);
+    while (!s.empty() && s.back() == '\n') s.pop_back();
+    return s;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+    const fs::path file = argc > 1 ? fs::path(argv[1]) : largestSharedSurface();
+    const size_t nQueries = argc > 2 ? std::stoul(argv[2]) : 2000000;
+    if (file.empty())
+    {
+        std::fprintf(stderr,
+                     "bench_surfaceSearch: no surface (../shared/cases absent); pass one\n");
+        return 1;
+    }
+    setInfoQuiet(true);
+    const TriSurface s = readSurface(file);
+    Timer build;
+    const SurfaceSearch search(s);
+    const double buildSeconds = build.seconds();
+    const int maxThreads = tbb::info::default_concurrency();
+
+    const BoundBox bb = s.bounds();
+    std::mt19937 rng(12345);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Point> near(nQueries), spread(nQueries);
+    for (size_t i = 0; i < nQueries; ++i)
+    {
+        const label t = static_cast<label>(rng() % s.nTriangles());
+        near[i] = s.centre(t) + 0.01 * bb.mag() * Vector(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+        for (int d = 0; d < 3; ++d) spread[i][d] = bb.min[d] + (1.2 * u(rng) - 0.1) * bb.span()[d];
+    }
+    const std::vector<Point> fewNear(near.begin(), near.begin() + std::min<size_t>(nQueries, 2000));
+    const std::vector<Point> fewSpread(spread.begin(),
+                                       spread.begin() + std::min<size_t>(nQueries, 2000));
+
+    std::printf(
+        "surface %s: %d triangles, %d points; BVH %d nodes built in %.3f s; %d threads available\n",
+        file.string().c_str(), s.nTriangles(), s.nPoints(), search.nNodes(), buildSeconds,
+        maxThreads);
+    std::printf("%-28s %-8s %10s %14s %16s\n", "method", "threads", "queries", "queries/s",
+                "queries/CPU-s");
+    auto row =
+        [&](const char* name, int threads, const std::vector<Point>& pts, auto&& f, double& sum)
+    {
+        double cpuRate = 0;
+        const double r = rate(pts, threads, f, sum, &cpuRate);
+        std::printf("%-28s %-8d %10zu %14.0f %16.0f\n", name, threads, pts.size(), r, cpuRate);
+        return r;
+    };
+    auto fast = [&](const Point& p) { return search.nearest(p).distanceSqr; };
+    auto slow = [&](const Point& p) { return search.nearestBruteForce(p).distanceSqr; };
+    double a, b;
+    row("BVH, near surface", 1, near, fast, a);
+    const double r2 = row("BVH, near surface", maxThreads, near, fast, a);
+    row("BVH, over bounding box", 1, spread, fast, b);
+    row("BVH, over bounding box", maxThreads, spread, fast, b);
+    double c, d;
+    const double rb = row("brute force, near surface", maxThreads, fewNear, slow, c);
+    row("brute force, bounding box", maxThreads, fewSpread, slow, d);
+    // The same answers on the brute-force subset.
+    double e;
+    rate(fewNear, maxThreads, fast, e);
+    std::printf("load average (the machine is shared): %s\n", loadAverage().c_str());
+    std::printf("BVH / brute force speed-up (near, %d threads): %.0fx; checksums %s\n", maxThreads,
+                r2 / rb, std::abs(e - c) <= 1e-12 * std::abs(c) ? "agree" : "DIFFER");
+    return 0;
+}
