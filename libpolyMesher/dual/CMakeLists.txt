@@ -1,1 +1,1 @@
-pm_module(dual DEPENDS core geometry mesh surface)
+pm_module(dual DEPENDS core geometry mesh)

@@ -1,0 +1,176 @@
+// polyDual: turns the tetrahedral template in constant/polyMesh into its polyhedral dual
+// (one cell per internal vertex), merges each boundary cell's boundary faces into one
+// (unless -noMorph) and writes the result back to constant/polyMesh. Boundary patches
+// come from the nearest triangle of the meshDict's surface when there is one, else
+// from the tet mesh's own patches.
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "core/ArgList.hpp"
+#include "core/Case.hpp"
+#include "core/Dictionary.hpp"
+#include "core/Error.hpp"
+#include "core/Log.hpp"
+#include "dual/PolyDual.hpp"
+#include "mesh/PolyMeshIO.hpp"
+#include "morph/BoundaryMorph.hpp"
+#include "surface/SurfaceIO.hpp"
+#include "surface/SurfaceSearch.hpp"
+
+namespace fs = std::filesystem;
+
+namespace
+{
+std::string histogramText(const std::vector<pm::label>& counts)
+{
+    std::ostringstream os;
+    for (std::size_t n = 0; n < counts.size(); ++n)
+    {
+        if (counts[n] > 0) os << "        " << std::setw(3) << n << " : " << counts[n] << '\n';
+    }
+    return os.str();
+}
+
+std::string memoryText()
+{
+    return pm::formatBytes(pm::peakMemoryBytes());
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+    pm::ArgList args("polyDual",
+                     "Polyhedral dual of the tetrahedral mesh in constant/polyMesh, with "
+                     "the boundary faces of each cell merged into one");
+    args.addFlag("noMorph", "write the plain dual (no merging of boundary faces)");
+    args.addFlag("noSurface", "take patches from the tet mesh even if meshDict names a surface");
+    args.addFlag("splitByPatch", "keep one merged boundary face per patch a cell touches");
+    args.addFlag("noMergeEdges", "merge boundary faces but keep the points on their edges");
+    args.addOption("maxWarp", "degrees",
+                   "split merged faces back where a fan triangle tilts more than this "
+                   "(default 95)");
+    args.addFlag("ascii", "write ascii instead of binary");
+
+    return pm::runUtility(
+        argc, argv, args,
+        [&](const pm::ArgList& a)
+        {
+            const pm::Case theCase(a);
+            pm::Timer total;
+
+            pm::Timer t;
+            const pm::PolyMesh tetPoly = pm::readPolyMesh(theCase.polyMeshDir());
+            pm::label nInverted = 0;
+            const pm::TetMesh tets = pm::tetMeshFromPolyMesh(tetPoly, &nInverted);
+            pm::info() << "Read tet mesh: " << tets.nTets() << " tets, " << tets.nPoints()
+                       << " points, " << tets.boundaryTriangles.size() << " boundary triangles in "
+                       << t.seconds() << " s" << std::endl;
+            if (nInverted > 0)
+            {
+                pm::warning(std::to_string(nInverted) +
+                            " tets are inverted or flat: their dual cells will be invalid");
+            }
+
+            // Patches from the surface of the meshDict, when there is one.
+            std::unique_ptr<pm::TriSurface> surface;
+            std::unique_ptr<pm::SurfaceSearch> search;
+            pm::PolyDualOptions dualOptions;
+            if (!a.found("noSurface") && fs::exists(theCase.meshDictFile()))
+            {
+                const pm::Dictionary meshDict = theCase.readMeshDict();
+                if (meshDict.found("surfaceFile"))
+                {
+                    const fs::path file =
+                        theCase.surfaceFile(meshDict.get<std::string>("surfaceFile"));
+                    surface = std::make_unique<pm::TriSurface>(pm::readSurface(file));
+                    search = std::make_unique<pm::SurfaceSearch>(*surface);
+                    for (const auto& sp : surface->patches)
+                    {
+                        pm::Patch patch;
+                        patch.name = sp.name;
+                        patch.type = sp.type;
+                        // The template boundary is stair-stepped until fitBoundary, so a
+                        // constraint type (symmetryPlane needs a plane) cannot hold yet.
+                        if (patch.type == "symmetryPlane" || patch.type == "symmetry" ||
+                            patch.type == "wedge" || patch.type == "empty" ||
+                            patch.type.rfind("cyclic", 0) == 0)
+                        {
+                            pm::info()
+                                << "    patch " << patch.name << ": type " << patch.type
+                                << " written as patch until the boundary is fitted" << std::endl;
+                            patch.type = "patch";
+                        }
+                        dualOptions.patches.push_back(patch);
+                    }
+                    const pm::SurfaceSearch* s = search.get();
+                    dualOptions.patchOfFace = [s](const pm::Point& c)
+                    { return s->nearest(c).patch; };
+                    pm::info() << "Patches from surface " << file.string() << ": "
+                               << dualOptions.patches.size() << " patches" << std::endl;
+                }
+            }
+
+            pm::PolyDualStats ds;
+            pm::PolyMesh mesh = pm::polyDual(tets, dualOptions, &ds);
+            pm::info() << "Dual: " << mesh.nCells() << " cells (internal vertices), "
+                       << mesh.nFaces() << " faces (" << ds.nInternalFaces << " internal, "
+                       << ds.nBoundaryFaces << " boundary), " << mesh.nPoints() << " points; "
+                       << ds.nBoundaryVertices << " boundary vertices and " << ds.nDroppedTets
+                       << " all-boundary tets give nothing; " << ds.seconds << " s, peak memory "
+                       << memoryText() << std::endl;
+            pm::info() << "    Boundary faces per cell (before morph):\n"
+                       << histogramText(pm::boundaryFacesPerCellHistogram(mesh));
+
+            if (!a.found("noMorph"))
+            {
+                pm::BoundaryMorphOptions mo;
+                mo.splitByPatch = a.found("splitByPatch");
+                mo.mergeEdges = !a.found("noMergeEdges");
+                mo.maxWarpAngle = a.optionScalar("maxWarp", mo.maxWarpAngle);
+                pm::BoundaryMorphStats ms;
+                mesh = pm::morphBoundary(mesh, mo, &ms);
+                pm::info() << "Morph: " << ms.nBoundaryCells << " boundary cells, "
+                           << ms.nMergedFaces << " merged faces in " << ms.nMergedCells
+                           << " cells, " << ms.nEdgePoints << " edge points removed ("
+                           << ms.nRemovedPoints << " points in all); " << ms.passes << " passes, "
+                           << ms.seconds << " s, peak memory " << memoryText() << std::endl;
+                pm::info() << "    left unmerged: " << ms.nNotDisc << " not a disc, "
+                           << ms.nTooFewNeighbours << " bordering < 3 faces, "
+                           << ms.nAllBoundaryCells << " cells without internal faces; "
+                           << ms.nDisconnectedCells << " cells touch the boundary in several pieces"
+                           << std::endl;
+                pm::info() << "    warped (> " << mo.maxWarpAngle
+                           << " deg) or inverted: " << ms.nSplitBack << " cells split back, "
+                           << ms.nStillBad << " still bad; worst warp kept " << ms.maxWarpAngle
+                           << " deg; " << ms.nMultiEdgeContacts
+                           << " merged faces share several edges with one face" << std::endl;
+                pm::info() << "    Boundary faces per cell (after morph):\n"
+                           << histogramText(ms.facesPerCellAfter);
+                if (ms.nStillBad > 0)
+                {
+                    pm::warning(std::to_string(ms.nStillBad) +
+                                " cells still have a warped or inverted merged face");
+                }
+            }
+
+            pm::info() << "Mesh: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
+                       << mesh.nInternalFaces() << " internal), " << mesh.nPoints() << " points"
+                       << std::endl;
+            pm::info() << "    Vertices per face:\n" << histogramText(pm::faceSizeHistogram(mesh));
+            for (const auto& p : mesh.patches)
+            {
+                pm::info() << "    patch " << p.name << " (" << p.type << "): " << p.size
+                           << " faces" << std::endl;
+            }
+
+            pm::PolyMeshWriteOptions wo;
+            wo.binary = !a.found("ascii");
+            pm::writePolyMesh(mesh, theCase.polyMeshDir(), wo);
+            theCase.writeOpenFoamFiles();
+            pm::info() << "polyDual: " << total.seconds() << " s, peak memory " << memoryText()
+                       << std::endl;
+            return 0;
+        });
+}
