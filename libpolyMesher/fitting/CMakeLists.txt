@@ -1,1 +1,1 @@
-pm_module(fitting DEPENDS core geometry mesh quality surface morph)
+pm_module(fitting DEPENDS core geometry mesh surface LIBS TBB::tbb)

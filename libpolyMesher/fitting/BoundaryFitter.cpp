@@ -1,0 +1,104 @@
+#include "fitting/BoundaryFitter.hpp"
+
+#include <iomanip>
+#include <ostream>
+
+#include "core/Log.hpp"
+#include "fitting/CellGeometry.hpp"
+#include "fitting/PatchAssignment.hpp"
+
+namespace pm
+{
+void logMeshStats(const char* step, const MeshStats& st)
+{
+    info() << "    " << std::left << std::setw(22) << step << std::right
+           << " non-orthogonality max " << std::fixed << std::setprecision(2) << st.maxNonOrtho
+           << " avg " << st.avgNonOrtho << ", skewness max " << st.maxSkewness << std::defaultfloat
+           << std::setprecision(6) << ", inverted tets " << st.nInvertedTets << " in "
+           << st.nBadCells << " cells\n";
+}
+
+namespace
+{
+void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr, const Timer& t)
+{
+    logMeshStats(step, meshStats(mesh, addr));
+    info() << "        time " << std::fixed << std::setprecision(2) << t.seconds()
+           << " s, peak memory " << formatBytes(peakMemoryBytes()) << std::defaultfloat
+           << std::setprecision(6) << '\n';
+}
+} // namespace
+
+BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
+                                 const BoundaryFitterOptions& options, const Dictionary* renameDict)
+{
+    BoundaryFitterResult res;
+    Timer total;
+    info() << "Boundary fitting: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
+           << mesh.nBoundaryFaces() << " boundary), " << mesh.nPoints() << " points\n";
+    Timer t;
+    const MeshAddressing addr(mesh);
+    info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
+    logStep("template", mesh, addr, t);
+
+    std::vector<char> fixed(mesh.nPoints(), 0);
+    t.reset();
+    ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection);
+    info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
+           << " not on the surface, max distance " << pr.maxDistance << " ("
+           << pr.maxRelativeDistance << " of the local size)\n";
+    logStep("projection", mesh, addr, t);
+
+    if (options.captureFeatures)
+    {
+        t.reset();
+        res.features = captureFeatures(mesh, addr, surface, fixed, options.features);
+        info() << "    features: " << res.features.nFeatureEdges << " surface feature edges, "
+               << res.features.nCorners << " corners; " << res.features.nCornerPoints
+               << " corner points, " << res.features.nEdgePoints << " edge points captured, "
+               << res.features.nRejected << " moves refused\n";
+        logStep("feature capture", mesh, addr, t);
+    }
+
+    for (int cycle = 0; cycle < options.nOptimisationCycles; ++cycle)
+    {
+        t.reset();
+        const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling);
+        res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
+        for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
+        info() << "    untangling: " << ur.nBadBefore << " bad cells -> " << ur.nBadAfter << " ("
+               << ur.nInvertedAfter << " inverted), " << ur.nMovedPoints << " points moved, "
+               << ur.nReleasedBoundaryPoints << " boundary points released\n";
+        logStep("untangling", mesh, addr, t);
+        t.reset();
+        const SmootherResult sr = smoothMesh(mesh, addr, fixed, options.smoothing, &surface);
+        info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";
+        logStep("smoothing", mesh, addr, t);
+    }
+    t.reset();
+    const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling);
+    for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
+    res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
+    if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, t);
+
+    res.distance = measureBoundaryDistance(mesh, addr, surface);
+    res.stats = meshStats(mesh, addr);
+
+    if (options.assignPatches)
+    {
+        t.reset();
+        assignPatchesFromSurface(mesh, surface);
+        if (renameDict) renameBoundary(mesh, *renameDict);
+        info() << "    patches:";
+        for (const Patch& p : mesh.patches)
+            info() << ' ' << p.name << " (" << p.type << ", " << p.size << ")";
+        info() << '\n';
+    }
+    info() << "Boundary fitting done: max distance to the surface " << res.distance.maxDistance
+           << " (" << res.distance.maxRelativeDistance << " of the local size), "
+           << res.nReleasedBoundaryPoints << " boundary points released, " << std::fixed
+           << std::setprecision(2) << total.seconds() << " s, peak memory "
+           << formatBytes(peakMemoryBytes()) << std::defaultfloat << std::setprecision(6) << '\n';
+    return res;
+}
+} // namespace pm

@@ -1,0 +1,48 @@
+// BoundaryFitter: the whole boundary-fitting stage on a morphed polyhedral template:
+// stair smoothing and projection onto the surface, feature capture, untangling,
+// quality smoothing, patch assignment and renameBoundary. Each step logs its counts,
+// quality figures (non-orthogonality, skewness, inverted decomposition tets), time and
+// peak memory. Deterministic: the output does not depend on the thread count.
+#pragma once
+
+#include <optional>
+
+#include "fitting/CellGeometry.hpp"
+#include "fitting/FeatureCapture.hpp"
+#include "fitting/NearestSurface.hpp"
+#include "fitting/Projection.hpp"
+#include "fitting/Smoother.hpp"
+#include "fitting/Untangler.hpp"
+
+namespace pm
+{
+class Dictionary;
+
+struct BoundaryFitterOptions
+{
+    ProjectionOptions projection;
+    bool captureFeatures = true;
+    FeatureCaptureOptions features;
+    UntanglerOptions untangling;
+    SmootherOptions smoothing{10, 0.5, true, 0.0, {}}; // no face may get worse
+    int nOptimisationCycles = 2; // smoothing + untangling rounds at the end
+    bool assignPatches = true;
+};
+
+struct BoundaryFitterResult
+{
+    ProjectionResult distance; // after fitting
+    MeshStats stats;
+    FeatureCaptureResult features;
+    label nReleasedBoundaryPoints = 0;
+};
+
+// Fits mesh to the surface. renameDict: the meshDict's renameBoundary (may be null).
+BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
+                                 const BoundaryFitterOptions& options,
+                                 const Dictionary* renameDict = nullptr);
+
+// Reads the fitting settings a meshDict may hold (meshQualitySettings, etc.) into
+// options; keywords polyMesher does not implement are left to the caller to report.
+void logMeshStats(const char* step, const MeshStats& st);
+} // namespace pm

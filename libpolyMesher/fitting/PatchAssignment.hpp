@@ -1,0 +1,48 @@
+// PatchAssignment: each boundary face takes the patch of the surface triangle nearest
+// its centre; the boundary faces are then regrouped so each patch is one contiguous
+// range (OpenFOAM layout), empty patches dropped. renameBoundary applies cfMesh's
+// renameBoundary dictionary (defaultName, defaultType, newPatchNames with regex keys,
+// each with newName and type) and merges patches that end up with the same name.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fitting/NearestSurface.hpp"
+#include "mesh/PolyMesh.hpp"
+
+namespace pm
+{
+class Dictionary;
+
+// Surface patch index per boundary face (index f - nInternalFaces), in parallel.
+std::vector<label> nearestFacePatches(const PolyMesh& mesh, const NearestSurface& surface);
+
+// Rebuilds the boundary part of the mesh: face b (boundary-local index) goes to
+// patches[facePatch[b]]; faces stay in their old relative order inside a patch;
+// patches without faces are not kept. Face zones are renumbered.
+void regroupBoundary(PolyMesh& mesh, const std::vector<label>& facePatch,
+                     const std::vector<Patch>& patches);
+
+// Assign from the surface and regroup; patch names and types are the surface's.
+void assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface);
+
+struct PatchRename
+{
+    std::optional<std::string> newName;
+    std::optional<std::string> newType;
+};
+
+// match(name) gives the rule for a patch, or nothing; unmatched patches get
+// defaultName/defaultType where given. Patches with equal final names are merged (the
+// first one's type wins).
+void renameBoundary(PolyMesh& mesh,
+                    const std::function<std::optional<PatchRename>(const std::string&)>& match,
+                    const std::optional<std::string>& defaultName,
+                    const std::optional<std::string>& defaultType);
+
+// From a meshDict renameBoundary sub-dictionary; accepts "type" or "newType".
+void renameBoundary(PolyMesh& mesh, const Dictionary& renameDict);
+} // namespace pm

@@ -1,0 +1,34 @@
+// SafeMove: every point motion of the fitting goes through here. A set of trial
+// positions is applied; a cell touching a moved point that would end up with a
+// decomposition tet (face centre, edge, cell centre) worse than allowed has the
+// moves of its points halved, then reverted, locally, until every touched cell is
+// acceptable. Deterministic: the result does not depend on the thread count.
+#pragma once
+
+#include <vector>
+
+#include "fitting/MeshAddressing.hpp"
+
+namespace pm
+{
+struct SafeMoveOptions
+{
+    // A touched cell is acceptable if its tet quality (CellShape::tetQuality) stays at
+    // least min(minTetQuality, its quality before the move).
+    double minTetQuality = 0.02;
+    int maxHalvings = 4;
+};
+
+struct SafeMoveResult
+{
+    label nRequested = 0; // points with a trial position different from their own
+    label nFull = 0;      // moved all the way
+    label nPartial = 0;   // moved part of the way
+    label nReverted = 0;  // not moved at all
+};
+
+// trial holds a position for every point; on return mesh.points holds the accepted
+// positions and trial is overwritten with them.
+SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
+                          const SafeMoveOptions& options = {});
+} // namespace pm

@@ -1,0 +1,84 @@
+#include <gtest/gtest.h>
+
+#include "TestMeshes.hpp"
+#include "fitting/CellGeometry.hpp"
+#include "fitting/NearestSurface.hpp"
+#include "fitting/SafeMove.hpp"
+
+using namespace pm;
+
+TEST(CellGeometry, UnitCubeCells)
+{
+    PolyMesh m = test::hexBlock(3, 0.0, 3.0);
+    MeshAddressing addr(m);
+    EXPECT_EQ(m.nCells(), 27);
+    EXPECT_EQ(addr.boundaryPoints.size(), 64u - 8u); // all but the 2x2x2 interior points
+    for (label c = 0; c < m.nCells(); ++c)
+    {
+        const CellShape s = cellShape(m, addr, m.points, c);
+        EXPECT_NEAR(s.volume, 1.0, 1e-12);
+        EXPECT_NEAR(s.tetQuality, 1.0, 1e-12); // 24 equal tets
+        const int i = c % 3, j = (c / 3) % 3, k = c / 9;
+        EXPECT_NEAR((s.centre - Point(i + 0.5, j + 0.5, k + 0.5)).norm(), 0.0, 1e-12);
+    }
+    const MeshStats st = meshStats(m, addr);
+    EXPECT_NEAR(st.maxNonOrtho, 0.0, 1e-6);
+    EXPECT_NEAR(st.maxSkewness, 0.0, 1e-9);
+    EXPECT_EQ(st.nInvertedTets, 0);
+}
+
+TEST(CellGeometry, InvertedTetsCounted)
+{
+    PolyMesh m = test::hexBlock(3, 0.0, 3.0);
+    MeshAddressing addr(m);
+    // Push interior point (1,1,1) through the opposite corner region of cell (0,0,0).
+    const label p = 1 + 4 * (1 + 4 * 1);
+    ASSERT_FALSE(addr.isBoundaryPoint[p]);
+    m.points[p] = Point(-0.2, -0.2, -0.2);
+    const MeshStats st = meshStats(m, addr);
+    EXPECT_GT(st.nInvertedTets, 0);
+    EXPECT_GT(st.nBadCells, 0);
+    EXPECT_LT(st.minTetQuality, 0.0);
+}
+
+TEST(SafeMove, BacksOffInvertingMove)
+{
+    PolyMesh m = test::hexBlock(3, 0.0, 3.0);
+    MeshAddressing addr(m);
+    const label p = 1 + 4 * (1 + 4 * 1);
+    const label q = 2 + 4 * (2 + 4 * 2);
+    std::vector<Point> trial = m.points;
+    trial[p] = Point(-0.5, -0.5, -0.5); // would invert cell (0,0,0)
+    trial[q] = Point(2.1, 2.0, 2.0);    // harmless
+    const SafeMoveResult r = moveSafely(m, addr, trial);
+    EXPECT_EQ(r.nRequested, 2);
+    EXPECT_EQ(r.nFull, 1);
+    EXPECT_EQ(r.nPartial + r.nReverted, 1);
+    EXPECT_EQ(m.points[q], Point(2.1, 2.0, 2.0));
+    EXPECT_NE(m.points[p], Point(-0.5, -0.5, -0.5));
+    EXPECT_EQ(meshStats(m, addr).nInvertedTets, 0);
+}
+
+TEST(NearestSurface, TriangleClosestPointMatchesSampling)
+{
+    std::mt19937 gen(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 200; ++trial)
+    {
+        const Point a(u(gen), u(gen), u(gen)), b(u(gen), u(gen), u(gen)), c(u(gen), u(gen), u(gen));
+        const Point p(2 * u(gen), 2 * u(gen), 2 * u(gen));
+        const Point q = closestPointOnTriangle(p, a, b, c);
+        const double d = (q - p).norm();
+        // Brute force over barycentric samples: nothing is closer than q.
+        double best = GREAT;
+        const int n = 60;
+        for (int i = 0; i <= n; ++i)
+            for (int j = 0; i + j <= n; ++j)
+            {
+                const double s = double(i) / n, t = double(j) / n;
+                best = std::min(best, (a + s * (b - a) + t * (c - a) - p).norm());
+            }
+        EXPECT_LE(d, best + 1e-12);
+        EXPECT_GE(d, best - 0.05); // q is on the triangle, near the best sample
+    }
+}

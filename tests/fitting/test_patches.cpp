@@ -1,0 +1,97 @@
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "TestMeshes.hpp"
+#include "fitting/CellGeometry.hpp"
+#include "fitting/PatchAssignment.hpp"
+
+using namespace pm;
+
+namespace
+{
+// Boundary faces of each patch, with their outward normal direction.
+void expectSidesMatch(const PolyMesh& m)
+{
+    const char* names[6] = {"xMin", "xMax", "yMin", "yMax", "zMin", "zMax"};
+    for (const Patch& p : m.patches)
+    {
+        int side = -1;
+        for (int s = 0; s < 6; ++s)
+            if (p.name == names[s]) side = s;
+        ASSERT_GE(side, 0) << p.name;
+        for (label f = p.start; f < p.start + p.size; ++f)
+        {
+            Point cf;
+            Vector sf;
+            faceCentreAndArea(m.points, m.face(f), cf, sf);
+            EXPECT_GT(sf[side / 2] * (side % 2 ? 1 : -1), 0.0) << p.name << " face " << f;
+        }
+    }
+}
+} // namespace
+
+TEST(PatchAssignment, BoxSidesFromNearestTriangle)
+{
+    PolyMesh m = test::hexBlock(4, -1.0, 1.0);
+    const label nFaces = m.nFaces();
+    const TriSurface box = test::boxSurface(3, 1.0, false);
+    BruteForceNearest nearest(box);
+    assignPatchesFromSurface(m, nearest);
+    ASSERT_EQ(m.patches.size(), 6u);
+    EXPECT_EQ(m.nFaces(), nFaces);
+    label start = m.nInternalFaces();
+    for (const Patch& p : m.patches)
+    {
+        EXPECT_EQ(p.start, start);
+        EXPECT_EQ(p.size, 16);
+        EXPECT_EQ(p.type, "wall");
+        start += p.size;
+    }
+    expectSidesMatch(m);
+}
+
+TEST(PatchAssignment, EmptyPatchesDropped)
+{
+    PolyMesh m = test::hexBlock(2, -1.0, 1.0);
+    TriSurface box = test::boxSurface(2, 1.0, false);
+    box.patches.push_back({"unused", "patch"});
+    BruteForceNearest nearest(box);
+    assignPatchesFromSurface(m, nearest);
+    EXPECT_EQ(m.patches.size(), 6u);
+}
+
+TEST(PatchAssignment, RenameWithRegexAndDefaults)
+{
+    PolyMesh m = test::hexBlock(3, -1.0, 1.0);
+    const TriSurface box = test::boxSurface(3, 1.0, false);
+    BruteForceNearest nearest(box);
+    assignPatchesFromSurface(m, nearest);
+    // x sides -> "inletOutlet" (merged, type patch), yMin keeps its name as symmetryPlane,
+    // the rest -> defaultName "walls" of defaultType "wall".
+    auto match = [](const std::string& name) -> std::optional<PatchRename>
+    {
+        if (std::regex_match(name, std::regex("x.*"))) return PatchRename{"inletOutlet", "patch"};
+        if (name == "yMin") return PatchRename{std::nullopt, "symmetryPlane"};
+        return std::nullopt;
+    };
+    renameBoundary(m, match, std::string("walls"), std::string("wall"));
+    ASSERT_EQ(m.patches.size(), 3u);
+    EXPECT_EQ(m.patches[0].name, "inletOutlet");
+    EXPECT_EQ(m.patches[0].type, "patch");
+    EXPECT_EQ(m.patches[0].size, 18);
+    EXPECT_EQ(m.patches[1].name, "yMin");
+    EXPECT_EQ(m.patches[1].type, "symmetryPlane");
+    EXPECT_EQ(m.patches[1].size, 9);
+    EXPECT_EQ(m.patches[2].name, "walls");
+    EXPECT_EQ(m.patches[2].size, 27);
+    EXPECT_EQ(m.patches[2].start + m.patches[2].size, m.nFaces());
+    // Every x face is in inletOutlet.
+    for (label f = m.patches[0].start; f < m.patches[0].start + m.patches[0].size; ++f)
+    {
+        Point cf;
+        Vector sf;
+        faceCentreAndArea(m.points, m.face(f), cf, sf);
+        EXPECT_NEAR(std::abs(cf.x()), 1.0, 1e-12);
+    }
+}

@@ -1,0 +1,62 @@
+// fitBoundary: fits the morphed polyhedral template in constant/polyMesh to the surface
+// named by system/meshDict (surfaceFile, relative to the case): projection, feature
+// capture, untangling, smoothing, patches and renameBoundary; writes the result back
+// to constant/polyMesh.
+#include <filesystem>
+
+#include "core/ArgList.hpp"
+#include "core/Dictionary.hpp"
+#include "core/Error.hpp"
+#include "core/Log.hpp"
+#include "fitting/BoundaryFitter.hpp"
+#include "mesh/PolyMeshIO.hpp"
+#include "surface/SurfaceIO.hpp"
+#include "surface/SurfaceSearch.hpp"
+
+namespace fs = std::filesystem;
+
+int main(int argc, char** argv)
+{
+    pm::ArgList args("fitBoundary",
+                     "Fits the boundary of the morphed template in constant/polyMesh to the "
+                     "surface of system/meshDict and writes the final mesh");
+    args.addFlag("noFeatures", "do not capture feature edges and corners");
+    args.addFlag("ascii", "write the polyMesh in ascii instead of binary");
+    args.addOption("featureAngle", "DEGREES",
+                   "angle between triangle normals that makes a feature edge (45)");
+    return pm::runUtility(
+        argc, argv, args,
+        [&](const pm::ArgList& a)
+        {
+            pm::Timer total;
+            const fs::path caseDir = a.caseDir();
+            const fs::path dictFile = caseDir / "system" / "meshDict";
+            const pm::Dictionary meshDict = pm::Dictionary::readFile(dictFile);
+            const fs::path surfaceFile = caseDir / meshDict.get<std::string>("surfaceFile");
+
+            const pm::TriSurface surface = pm::readSurface(surfaceFile);
+            pm::info() << "Surface " << surfaceFile.string() << ": " << surface.nTriangles()
+                       << " triangles, " << surface.patches.size() << " patches\n";
+            const pm::SurfaceSearch search(surface);
+            const pm::SearchNearest nearest(search);
+
+            const fs::path polyMeshDir = caseDir / "constant" / "polyMesh";
+            pm::PolyMesh mesh = pm::readPolyMesh(polyMeshDir);
+
+            pm::BoundaryFitterOptions options;
+            options.captureFeatures = !a.found("noFeatures");
+            options.features.featureAngle = a.optionScalar("featureAngle", 45.0);
+            const pm::Dictionary* rename = meshDict.findDict("renameBoundary");
+            pm::fitBoundary(mesh, nearest, options, rename);
+
+            pm::PolyMeshWriteOptions wo;
+            wo.binary = !a.found("ascii");
+            pm::writePolyMesh(mesh, polyMeshDir, wo);
+            pm::info() << "Wrote " << polyMeshDir.string() << ": " << mesh.nCells() << " cells, "
+                       << mesh.nFaces() << " faces, " << mesh.nPoints() << " points, "
+                       << mesh.patches.size() << " patches\n"
+                       << "fitBoundary: " << total.seconds() << " s, peak memory "
+                       << pm::formatBytes(pm::peakMemoryBytes()) << "\nEnd\n";
+            return 0;
+        });
+}
