@@ -9,6 +9,12 @@ add_subdirectory(template)
 add_subdirectory(dual)
 add_subdirectory(morph)
 add_subdirectory(fitting)
+add_subdirectory(workflow)
+
+if(POLYMESHER_FUZZ)
+  # The fuzz build makes only the fuzzers, each over the module it drives.
+  return()
+endif()
 
 # The one shared library, from the objects the module archives are made of (compiled
 # once, position-independent).
@@ -17,9 +23,9 @@ set(objects)
 foreach(a IN LISTS archives)
   list(APPEND objects $<TARGET_OBJECTS:${a}>)
 endforeach()
-add_library(polyMesher SHARED version.cpp ${objects})
-add_dependencies(polyMesher ${archives})
-set_target_properties(polyMesher PROPERTIES OUTPUT_NAME polyMesher VERSION ${PROJECT_VERSION})
-target_include_directories(polyMesher PUBLIC ${PROJECT_SOURCE_DIR}/libpolyMesher)
-target_link_libraries(polyMesher
+add_library(libpolyMesher SHARED version.cpp ${objects})
+add_dependencies(libpolyMesher ${archives})
+set_target_properties(libpolyMesher PROPERTIES OUTPUT_NAME polyMesher VERSION ${PROJECT_VERSION})
+target_include_directories(libpolyMesher PUBLIC ${PROJECT_SOURCE_DIR}/libpolyMesher)
+target_link_libraries(libpolyMesher
   PUBLIC Eigen3::Eigen TBB::tbb ZLIB::ZLIB OpenMeshCore Threads::Threads)

@@ -3,7 +3,7 @@
 # tests/fuzz/fuzz_<name>.cpp: libFuzzer targets (POLYMESHER_FUZZ=ON, clang).
 include(GoogleTest)
 
-set(PM_TEST_MODULES core geometry mesh quality surface octree template dual morph fitting)
+set(PM_TEST_MODULES core geometry mesh quality surface octree template dual morph fitting workflow)
 set(PM_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 set(PM_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
 
@@ -25,7 +25,7 @@ if(POLYMESHER_TESTS)
   file(GLOB integrationSources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
   if(integrationSources)
     add_executable(test_integration ${integrationSources})
-    target_link_libraries(test_integration PRIVATE polyMesher GTest::gtest GTest::gtest_main)
+    target_link_libraries(test_integration PRIVATE libpolyMesher GTest::gtest GTest::gtest_main)
     target_compile_definitions(test_integration PRIVATE
       PM_SOURCE_DIR="${PM_SOURCE_DIR}" PM_SHARED_DIR="${PM_SHARED_DIR}"
       PM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -40,12 +40,21 @@ endif()
 if(POLYMESHER_FUZZ)
   set(PM_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzzer runs under ctest")
   file(GLOB fuzzSources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  add_custom_target(fuzzers)
   foreach(src IN LISTS fuzzSources)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    add_dependencies(fuzzers ${name})
     target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_libraries(${name} PRIVATE polyMesher)
+    # Each fuzzer links only the module it drives: fuzz_<module>_* or a known name.
+    set(module surface)
+    if(name STREQUAL "fuzz_dictionary")
+      set(module core)
+    elseif(name STREQUAL "fuzz_polyMesh")
+      set(module mesh)
+    endif()
+    target_link_libraries(${name} PRIVATE pm_${module})
     # New inputs go to the build tree; the committed seeds stay as they are.
     set(workCorpus ${CMAKE_CURRENT_BINARY_DIR}/corpus_${name})
     file(MAKE_DIRECTORY ${workCorpus})

@@ -1,0 +1,1 @@
+pm_module(workflow DEPENDS core geometry mesh quality surface octree template dual morph fitting)

@@ -1,0 +1,155 @@
+#include "workflow/MeshWorkflow.hpp"
+
+#include <algorithm>
+
+#include "core/Error.hpp"
+#include "core/Log.hpp"
+#include "dual/PolyDual.hpp"
+#include "fitting/BoundaryFitter.hpp"
+#include "morph/BoundaryMorph.hpp"
+#include "octree/Octree.hpp"
+#include "octree/OctreeSettings.hpp"
+#include "surface/SurfaceIO.hpp"
+#include "surface/SurfaceSearch.hpp"
+#include "template/TetTemplate.hpp"
+
+namespace pm
+{
+const std::vector<std::string>& workflowStageNames()
+{
+    static const std::vector<std::string> names = {"templateGeneration", "surfaceTopology",
+                                                   "surfaceProjection",  "patchAssignment",
+                                                   "edgeExtraction",     "boundaryLayerGeneration",
+                                                   "meshOptimisation",   "boundaryLayerRefinement"};
+    return names;
+}
+
+std::string stopAfterStage(const Dictionary& meshDict)
+{
+    const Dictionary* controls = meshDict.findDict("workflowControls");
+    if (!controls || !controls->found("stopAfter")) return {};
+    const std::string stage = controls->get<std::string>("stopAfter");
+    const auto& names = workflowStageNames();
+    if (std::find(names.begin(), names.end(), stage) == names.end())
+    {
+        std::string valid;
+        for (const auto& n : names) valid += " " + n;
+        const Entry& e = controls->lookup("stopAfter");
+        throw FatalError("workflowControls/stopAfter: unknown stage '" + stage +
+                             "'; valid stages:" + valid,
+                         e.file(), e.line());
+    }
+    return stage;
+}
+
+namespace
+{
+int stageIndex(const std::string& stage)
+{
+    const auto& names = workflowStageNames();
+    if (stage.empty()) return static_cast<int>(names.size());
+    return static_cast<int>(std::find(names.begin(), names.end(), stage) - names.begin());
+}
+
+void stageHeader(const std::string& what)
+{
+    info() << "\n" << what << "\n" << std::string(what.size(), '~') << "\n";
+}
+
+void stageFooter(const Timer& timer)
+{
+    info() << "    time " << timer.seconds() << " s, peak memory " << formatBytes(peakMemoryBytes())
+           << "\n";
+}
+} // namespace
+
+PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary& meshDict,
+                         WorkflowSummary* summary)
+{
+    const Timer total;
+    // Every setting is read and checked before any work.
+    const std::string stopAfter = stopAfterStage(meshDict);
+    const int lastStage = stageIndex(stopAfter);
+    const OctreeSettings settings = readOctreeSettings(meshDict, caseDir);
+    if (meshDict.found("boundaryLayers") && lastStage >= stageIndex("boundaryLayerGeneration"))
+    {
+        warning("meshDict: boundaryLayers is not implemented yet: no prism layers are made");
+    }
+
+    Timer timer;
+    stageHeader("Surface");
+    const TriSurface surface = readSurface(settings.surfaceFile);
+    const SurfaceSearch search(surface);
+    info() << "    " << surface.nTriangles() << " triangles, " << surface.nPoints() << " points, "
+           << surface.patches.size() << " patches\n";
+    stageFooter(timer);
+
+    stageHeader("Octree");
+    timer.reset();
+    const RefinementGeometry extra = loadRefinementGeometry(settings);
+    Octree octree(surface, settings, extra);
+    octree.build();
+    const OctreeLeaves leaves = octree.keptLeaves();
+    stageFooter(timer);
+
+    stageHeader("Tetrahedral template");
+    timer.reset();
+    TetTemplate tets = buildTetTemplate(leaves);
+    printTetTemplateQuality(tets, tetTemplateQuality(tets), info());
+    stageFooter(timer);
+
+    stageHeader("Polyhedral dual");
+    timer.reset();
+    PolyDualOptions dualOptions;
+    for (const SurfacePatch& p : surface.patches) dualOptions.patches.push_back({p.name, p.type});
+    dualOptions.patchOfFace = [&search](const Point& c) { return search.nearest(c).patch; };
+    dualOptions.keepEmptyPatches = false;
+    PolyMesh mesh;
+    {
+        const TetMesh tetMesh = tetMeshFromTets(std::move(tets.points), std::move(tets.tets));
+        tets = TetTemplate(); // the template is not needed any more
+        PolyDualStats dualStats;
+        mesh = polyDual(tetMesh, dualOptions, &dualStats);
+        info() << "    cells " << mesh.nCells() << ", faces " << mesh.nFaces() << ", points "
+               << mesh.nPoints() << "\n";
+    }
+    stageFooter(timer);
+    std::string done = "templateGeneration";
+
+    if (lastStage >= stageIndex("surfaceTopology"))
+    {
+        stageHeader("Boundary morph");
+        timer.reset();
+        BoundaryMorphStats morphStats;
+        mesh = morphBoundary(mesh, {}, &morphStats);
+        info() << "    merged faces " << morphStats.nMergedFaces << " in "
+               << morphStats.nMergedCells << " cells, split back " << morphStats.nSplitBack
+               << ", still bad " << morphStats.nStillBad << "\n";
+        stageFooter(timer);
+        done = "surfaceTopology";
+    }
+
+    if (lastStage >= stageIndex("surfaceProjection"))
+    {
+        stageHeader("Boundary fitting");
+        timer.reset();
+        BoundaryFitterOptions fitOptions;
+        fitOptions.assignPatches = lastStage >= stageIndex("patchAssignment");
+        fitOptions.captureFeatures = lastStage >= stageIndex("edgeExtraction");
+        if (lastStage < stageIndex("meshOptimisation")) fitOptions.nOptimisationCycles = 0;
+        fitOptions.features.featureAngle = meshDict.getOrDefault<double>("featureAngle", 45.0);
+        const SearchNearest nearest(search);
+        fitBoundary(mesh, nearest, fitOptions, meshDict.findDict("renameBoundary"));
+        stageFooter(timer);
+        done = stopAfter.empty() ? "meshOptimisation" : stopAfter;
+    }
+
+    if (summary)
+    {
+        summary->lastStage = done;
+        summary->seconds = total.seconds();
+        summary->peakMemoryBytes = peakMemoryBytes();
+    }
+    return mesh;
+}
+} // namespace pm

@@ -1,0 +1,227 @@
+// The whole chain as a user runs it: the tutorials' generated surfaces and the shared
+// cfMesh cases through polyMesher, judged by OpenFOAM's own checkMesh; the same bytes
+// with 1 and 2 threads; bad settings stop before anything is written; and OpenFOAM's
+// solvers run on the pipe-bend mesh.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+const fs::path binDir = PM_BIN_DIR;
+const fs::path sourceDir = PM_SOURCE_DIR;
+const fs::path sharedDir = PM_SHARED_DIR;
+
+struct CommandResult
+{
+    int status = 0;
+    std::string output;
+};
+
+CommandResult run(const std::string& command)
+{
+    CommandResult r;
+    FILE* p = popen((command + " 2>&1").c_str(), "r");
+    if (!p) return {-1, "popen failed"};
+    char buffer[4096];
+    while (fgets(buffer, sizeof buffer, p)) r.output += buffer;
+    const int status = pclose(p);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+bool haveOpenFoam()
+{
+    return fs::exists("/usr/bin/checkMesh");
+}
+
+std::string openFoam(const std::string& command)
+{
+    return "WM_PROJECT_DIR=/usr/share/openfoam " + command;
+}
+
+// A scratch copy of a tutorial (its system/ and constant/ dictionaries) or shared case.
+fs::path scratchCase(const fs::path& from, const std::string& name)
+{
+    const fs::path to = fs::temp_directory_path() / ("pm_workflow_" + name);
+    fs::remove_all(to);
+    fs::create_directories(to);
+    fs::copy(from, to, fs::copy_options::recursive);
+    // Shared cases are read-only; the copy must be writable.
+    for (const auto& e : fs::recursive_directory_iterator(to))
+    {
+        fs::permissions(e.path(), fs::perms::owner_all, fs::perm_options::add);
+    }
+    fs::permissions(to, fs::perms::owner_all, fs::perm_options::add);
+    return to;
+}
+
+std::string readAll(const fs::path& file)
+{
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string polyMeshBytes(const fs::path& caseDir)
+{
+    std::string all;
+    for (const char* f : {"points", "faces", "owner", "neighbour", "boundary"})
+    {
+        all += readAll(caseDir / "constant" / "polyMesh" / f);
+    }
+    return all;
+}
+
+double figure(const std::string& log, const std::string& pattern)
+{
+    std::smatch m;
+    if (!std::regex_search(log, m, std::regex(pattern))) return -1;
+    return std::stod(m[1]);
+}
+
+// Runs polyMesher on the case and asserts OpenFOAM's checkMesh says Mesh OK.
+void meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
+{
+    const CommandResult mesher = run((binDir / "polyMesher").string() + " -case " + caseDir.string() + extra);
+    ASSERT_EQ(mesher.status, 0) << mesher.output;
+    if (!haveOpenFoam()) return;
+    const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + caseDir.string()));
+    EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
+    const double maxNonOrth = figure(check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)");
+    const double maxSkew = figure(check.output, "Max skewness = ([0-9.eE+-]+)");
+    std::cout << "    " << caseDir.filename().string() << ": max non-orthogonality " << maxNonOrth
+              << ", max skewness " << maxSkew << std::endl;
+    EXPECT_LT(maxNonOrth, 70.0);
+}
+
+fs::path generatedTutorial(const std::string& tutorial)
+{
+    const fs::path c = scratchCase(sourceDir / "tutorials" / tutorial, tutorial);
+    const CommandResult gen = run((binDir / "surfaceGenerate").string() + " -case " + c.string());
+    EXPECT_EQ(gen.status, 0) << gen.output;
+    return c;
+}
+} // namespace
+
+TEST(PolyMesherWorkflow, PipeBendGivesAValidMesh)
+{
+    meshAndJudge(generatedTutorial("pipeBend"));
+}
+
+TEST(PolyMesherWorkflow, SphereInBoxGivesAValidMesh)
+{
+    meshAndJudge(generatedTutorial("sphereInBox"));
+}
+
+TEST(PolyMesherWorkflow, DirtyAssemblyGivesAValidMesh)
+{
+    meshAndJudge(generatedTutorial("dirtyAssembly"));
+}
+
+TEST(PolyMesherWorkflow, SameBytesWithOneAndTwoThreads)
+{
+    const fs::path c = generatedTutorial("machinedPart");
+    const std::string mesher = (binDir / "polyMesher").string() + " -case " + c.string();
+    ASSERT_EQ(run(mesher + " -threads 1").status, 0);
+    const std::string one = polyMeshBytes(c);
+    ASSERT_EQ(run(mesher + " -threads 2").status, 0);
+    EXPECT_FALSE(one.empty());
+    EXPECT_TRUE(one == polyMeshBytes(c)) << "the mesh differs between 1 and 2 threads";
+}
+
+TEST(PolyMesherWorkflow, StopAfterTemplateGeneration)
+{
+    const fs::path c = generatedTutorial("pipeBend");
+    std::ofstream(c / "system" / "meshDict", std::ios::app)
+        << "\nworkflowControls { stopAfter templateGeneration; }\n";
+    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("Mesh after templateGeneration"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("Boundary fitting"), std::string::npos);
+}
+
+TEST(PolyMesherWorkflow, BadSettingsStopBeforeAnyOutput)
+{
+    const fs::path c = generatedTutorial("pipeBend");
+    const fs::path meshDict = c / "system" / "meshDict";
+    const std::string good = readAll(meshDict);
+    const std::string mesher = (binDir / "polyMesher").string() + " -case " + c.string();
+    struct BadCase
+    {
+        std::string dict, expect;
+    };
+    const BadCase cases[] = {
+        {std::regex_replace(good, std::regex("maxCellSize 0.1;"), "maxCellSize -1;"),
+         "maxCellSize"},
+        {std::regex_replace(good, std::regex("maxCellSize 0.1;"), ""), "maxCellSize"},
+        {std::regex_replace(good, std::regex("pipe.stl"), "missing.stl"), "missing.stl"},
+        {good + "\nworkflowControls { stopAfter nonsense; }\n", "nonsense"},
+        {good + "\nmaxCellSize 0.1\n", "meshDict"}, // missing ';' at the end
+    };
+    for (const BadCase& b : cases)
+    {
+        std::ofstream(meshDict) << b.dict;
+        fs::remove_all(c / "constant" / "polyMesh");
+        const CommandResult r = run(mesher);
+        EXPECT_NE(r.status, 0) << r.output;
+        EXPECT_NE(r.output.find(b.expect), std::string::npos) << r.output;
+        EXPECT_FALSE(fs::exists(c / "constant" / "polyMesh"))
+            << "half-written output for " << b.expect;
+    }
+}
+
+TEST(PolyMesherWorkflow, SolversRunOnThePipeBend)
+{
+    if (!haveOpenFoam() || !fs::exists("/usr/bin/simpleFoam"))
+    {
+        GTEST_SKIP() << "OpenFOAM's potentialFoam/simpleFoam not installed";
+    }
+    const fs::path c = generatedTutorial("pipeBend");
+    meshAndJudge(c);
+    fs::copy(c / "0.orig", c / "0", fs::copy_options::recursive);
+    const CommandResult potential = run(openFoam("/usr/bin/potentialFoam -writep -case " + c.string()));
+    ASSERT_EQ(potential.status, 0) << potential.output;
+    EXPECT_NE(potential.output.find("End"), std::string::npos);
+    // A few hundred SIMPLE iterations must run to the end and bring the residuals down.
+    const CommandResult simple = run(openFoam("/usr/bin/simpleFoam -case " + c.string()));
+    ASSERT_EQ(simple.status, 0) << simple.output.substr(
+        simple.output.size() > 4000 ? simple.output.size() - 4000 : 0);
+    EXPECT_NE(simple.output.find("End"), std::string::npos);
+    std::regex residual("Solving for Ux, Initial residual = ([0-9.eE+-]+)");
+    std::vector<double> ux;
+    for (auto it = std::sregex_iterator(simple.output.begin(), simple.output.end(), residual);
+         it != std::sregex_iterator(); ++it)
+    {
+        ux.push_back(std::stod((*it)[1]));
+    }
+    ASSERT_GT(ux.size(), 10u);
+    EXPECT_LT(ux.back(), 0.01 * ux.front()) << "Ux residual " << ux.front() << " -> " << ux.back();
+    EXPECT_EQ(simple.output.find("nan"), std::string::npos);
+}
+
+// Every shared cfMesh case with its meshDict as given.
+class SharedCase : public ::testing::TestWithParam<std::string>
+{
+};
+
+TEST_P(SharedCase, MeshOK)
+{
+    const fs::path from = sharedDir / "cases" / GetParam();
+    if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
+    meshAndJudge(scratchCase(from, GetParam()));
+}
+
+INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
+                         ::testing::Values("cutCubeOctree", "sBendOctree", "socketOctree",
+                                           "singleOrifice", "elbow_90degree", "multipleOrifices",
+                                           "asmoOctree", "sawOctree"));
