@@ -1,8 +1,10 @@
 #include "core/Log.hpp"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
@@ -39,6 +41,14 @@ void warning(const std::string& message)
 }
 
 std::int64_t warningCount() { return nWarnings.load(); }
+
+void restartWithHugePages(char** argv)
+{
+    if (std::getenv("GLIBC_TUNABLES") || std::getenv("PM_NO_HUGEPAGES")) return;
+    if (setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1) != 0) return;
+    execv("/proc/self/exe", argv); // returns only if it failed: carry on as we are
+    unsetenv("GLIBC_TUNABLES");
+}
 
 std::int64_t peakMemoryBytes()
 {

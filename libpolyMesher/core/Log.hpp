@@ -18,6 +18,12 @@ void setInfoQuiet(bool quiet);
 void warning(const std::string& message);
 std::int64_t warningCount();
 
+// First-touch page faults on large flat arrays cost more than the work itself in a
+// virtual machine; glibc puts big allocations on huge pages when started with
+// GLIBC_TUNABLES=glibc.malloc.hugetlb=1. Call first thing in main(): re-executes the
+// program once with it set, unless the user set GLIBC_TUNABLES or PM_NO_HUGEPAGES.
+void restartWithHugePages(char** argv);
+
 // Peak resident memory of this process so far, in bytes (getrusage).
 std::int64_t peakMemoryBytes();
 // "123.4 MiB" style text for byte counts.

@@ -26,7 +26,10 @@ public:
     }
     std::string vec(const Vector& v) const
     {
-        return "(" + (*this)(v.x()) + " " + (*this)(v.y()) + " " + (*this)(v.z()) + ")";
+        // Appends rather than a chain of operator+, which trips GCC 12's -Wrestrict.
+        std::string out = "(";
+        out.append((*this)(v.x())).append(" ").append((*this)(v.y())).append(" ");
+        return out.append((*this)(v.z())).append(")");
     }
     std::string box(const BoundBox& b) const { return vec(b.min) + " " + vec(b.max); }
 
@@ -36,8 +39,17 @@ private:
 
 std::string dirs(const std::array<int, 3>& d)
 {
-    return "(" + std::to_string(d[0]) + " " + std::to_string(d[1]) + " " + std::to_string(d[2]) +
-           ")";
+    std::string out = "(";
+    out.append(std::to_string(d[0])).append(" ").append(std::to_string(d[1])).append(" ");
+    return out.append(std::to_string(d[2])).append(")");
+}
+
+// "[a, b, c]", appended piecewise (a chain of operator+ trips GCC 12's -Wrestrict).
+template <class Triple> std::string jsonIntTriple(const Triple& d)
+{
+    std::string out = "[";
+    out.append(std::to_string(d[0])).append(", ").append(std::to_string(d[1])).append(", ");
+    return out.append(std::to_string(d[2])).append("]");
 }
 
 label setSize(const CheckMeshResults& r, const std::string& name)
@@ -508,7 +520,9 @@ public:
     static std::string boolean(bool b) { return b ? "true" : "false"; }
     static std::string vec(const Vector& v)
     {
-        return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+        std::string out = "[";
+        out.append(num(v.x())).append(", ").append(num(v.y())).append(", ");
+        return out.append(num(v.z())).append("]");
     }
     static std::string box(const BoundBox& b)
     {
@@ -621,13 +635,9 @@ std::string checkMeshJson(const CheckMeshResults& r)
     const bool openCells = r.nOpenCells > 0;
     g.add("boundingBox", J::box(r.bounds));
     g.add("nGeometricDirections", J::num(label(r.nGeometricD)));
-    g.add("geometricDirections", "[" + std::to_string(r.geometricD[0]) + ", " +
-                                     std::to_string(r.geometricD[1]) + ", " +
-                                     std::to_string(r.geometricD[2]) + "]");
+    g.add("geometricDirections", jsonIntTriple(r.geometricD));
     g.add("nSolutionDirections", J::num(label(r.nSolutionD)));
-    g.add("solutionDirections", "[" + std::to_string(r.solutionD[0]) + ", " +
-                                    std::to_string(r.solutionD[1]) + ", " +
-                                    std::to_string(r.solutionD[2]) + "]");
+    g.add("solutionDirections", jsonIntTriple(r.solutionD));
     Obj wedges;
     for (const auto& w : r.wedges) wedges.add(w.name, J::num(w.angleDeg));
     g.add("wedgeAngles", wedges.str(2));

@@ -1,17 +1,20 @@
 #include "workflow/MeshWorkflow.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "dual/PolyDual.hpp"
 #include "fitting/BoundaryFitter.hpp"
+#include "fitting/PatchAssignment.hpp"
 #include "morph/BoundaryMorph.hpp"
 #include "octree/Octree.hpp"
 #include "octree/OctreeSettings.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "template/TetTemplate.hpp"
+#include "workflow/MeshVerdict.hpp"
 
 namespace pm
 {
@@ -101,7 +104,13 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     stageHeader("Polyhedral dual");
     timer.reset();
     PolyDualOptions dualOptions;
-    for (const SurfacePatch& p : surface.patches) dualOptions.patches.push_back({p.name, p.type});
+    for (const SurfacePatch& p : surface.patches)
+    {
+        Patch patch;
+        patch.name = p.name;
+        patch.type = p.type;
+        dualOptions.patches.push_back(patch);
+    }
     dualOptions.patchOfFace = [&search](const Point& c) { return search.nearest(c).patch; };
     dualOptions.keepEmptyPatches = false;
     PolyMesh mesh;
@@ -115,6 +124,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     }
     stageFooter(timer);
     std::string done = "templateGeneration";
+    std::optional<MeshVerdict> verdict; // of the mesh as it stands, once computed
 
     if (lastStage >= stageIndex("surfaceTopology"))
     {
@@ -139,13 +149,33 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         if (lastStage < stageIndex("meshOptimisation")) fitOptions.nOptimisationCycles = 0;
         fitOptions.features.featureAngle = meshDict.getOrDefault<double>("featureAngle", 45.0);
         const SearchNearest nearest(search);
-        fitBoundary(mesh, nearest, fitOptions, meshDict.findDict("renameBoundary"));
+        // The morphed template passes every check; the fitted mesh must too, or the
+        // template is what gets written (with the user's patch names), and the log says so.
+        PolyMesh morphed = mesh;
+        const Dictionary* renameDict = meshDict.findDict("renameBoundary");
+        fitBoundary(mesh, nearest, fitOptions, renameDict);
+        MeshVerdict fitted = meshVerdict(mesh);
+        if (!fitted.ok())
+        {
+            std::string failed;
+            for (const auto& c : fitted.failedChecks) failed += " " + c;
+            warning("boundary fitting left a mesh that fails checkMesh (" + failed.substr(1) +
+                    "; max skewness " + std::to_string(fitted.maxSkewness) +
+                    "): keeping the unfitted, morphed template instead");
+            mesh = std::move(morphed);
+            if (renameDict) renameBoundary(mesh, *renameDict);
+            if (summary) summary->fittingRejected = true;
+            fitted = meshVerdict(mesh);
+        }
+        verdict = std::move(fitted);
         stageFooter(timer);
         done = stopAfter.empty() ? "meshOptimisation" : stopAfter;
     }
 
+    if (!verdict) verdict = meshVerdict(mesh);
     if (summary)
     {
+        summary->verdict = *verdict;
         summary->lastStage = done;
         summary->seconds = total.seconds();
         summary->peakMemoryBytes = peakMemoryBytes();

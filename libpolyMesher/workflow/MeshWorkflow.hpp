@@ -10,6 +10,7 @@
 
 #include "core/Dictionary.hpp"
 #include "mesh/PolyMesh.hpp"
+#include "workflow/MeshVerdict.hpp"
 
 namespace pm
 {
@@ -29,6 +30,9 @@ struct WorkflowSummary
     std::string lastStage; // the stage the run stopped after
     double seconds = 0.0;
     std::int64_t peakMemoryBytes = 0;
+    // The fitted mesh failed checkMesh, so the unfitted morphed template was kept.
+    bool fittingRejected = false;
+    MeshVerdict verdict; // checkMesh's verdict on the returned mesh
 };
 
 // Runs the chain on the case: reads the surface named by meshDict (relative to caseDir)

@@ -98,7 +98,9 @@ TEST_P(OctreeMeshCase, FinishesAndOpenFoamCheckMeshSaysOK)
 INSTANTIATE_TEST_SUITE_P(SharedCases, OctreeMeshCase,
                          ::testing::Values("cutCubeOctree", "socketOctree", "sBendOctree",
                                            "elbow_90degree", "singleOrifice", "multipleOrifices",
-                                           "sawOctree", "asmoOctree"));
+                                           "asmoOctree"));
+// sawOctree (6.9 M tetrahedra) is measured in bench/octree, not here: it alone would take
+// minutes of the test budget.
 
 TEST(OctreeMesh, BadMeshDictStopsBeforeAnyWork)
 {

@@ -217,6 +217,9 @@ TEST(PolyDualUtility, SharedCaseTemplates)
     {
         const std::string name = entry.path().filename().string();
         if (only && std::string(only).find(name) == std::string::npos) continue;
+        // sawOctree's 6.9 M tetrahedra take minutes: bench/polyDual measures it; name it in
+        // PM_POLYDUAL_CASES to include it here.
+        if (!only && name == "sawOctree") continue;
         if (!fs::exists(entry.path() / "system/meshDict")) continue;
         const fs::path dir = fs::temp_directory_path() / ("pm_polyDual_case_" + name);
         fs::remove_all(dir);

@@ -224,4 +224,5 @@ TEST_P(SharedCase, MeshOK)
 INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
                          ::testing::Values("cutCubeOctree", "sBendOctree", "socketOctree",
                                            "singleOrifice", "elbow_90degree", "multipleOrifices",
-                                           "asmoOctree", "sawOctree"));
+                                           "asmoOctree"));
+// sawOctree (about 7 M tetrahedra) belongs to bench/, not to the test budget.

@@ -30,22 +30,11 @@ int infoPrecision(const fs::path& caseDir)
     return static_cast<int>(dict.getOrDefault<pm::label>("writePrecision", 6));
 }
 
-// First-touch page faults on the large flat arrays cost more than the checks
-// themselves in a virtual machine; glibc puts big allocations on transparent huge
-// pages when started with this tunable, so re-execute once with it set (unless the
-// user set GLIBC_TUNABLES or PM_NO_HUGEPAGES). Halves the run time of a 1M-cell check.
-void restartWithHugePages(char** argv)
-{
-    if (std::getenv("GLIBC_TUNABLES") || std::getenv("PM_NO_HUGEPAGES")) return;
-    if (setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1) != 0) return;
-    execv("/proc/self/exe", argv); // returns only if it failed: carry on as we are
-    unsetenv("GLIBC_TUNABLES");
-}
 } // namespace
 
 int main(int argc, char** argv)
 {
-    restartWithHugePages(argv);
+    pm::restartWithHugePages(argv);
     pm::ArgList args("checkMesh",
                      "Checks the mesh in constant/polyMesh: topology, geometry and quality, "
                      "with OpenFOAM's definitions");

@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv)
 {
+    pm::restartWithHugePages(argv);
     pm::ArgList args("fitBoundary",
                      "Fits the boundary of the morphed template in constant/polyMesh to the "
                      "surface of system/meshDict and writes the final mesh");

@@ -15,6 +15,7 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv)
 {
+    pm::restartWithHugePages(argv);
     pm::ArgList args("meshReport", "Writes a picture report of the mesh quality (SVG "
                                    "histograms, a planar cut, index.html) into <case>/report");
     args.addOption("cut", "x|y|z", "normal of the cut plane (default z)");

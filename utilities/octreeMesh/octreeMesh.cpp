@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv)
 {
+    restartWithHugePages(argv);
     ArgList args(
         "octreeMesh",
         "Build the octree of system/meshDict (maxCellSize, boundaryCellSize,\n"

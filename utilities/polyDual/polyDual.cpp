@@ -41,6 +41,7 @@ std::string memoryText()
 
 int main(int argc, char** argv)
 {
+    pm::restartWithHugePages(argv);
     pm::ArgList args("polyDual",
                      "Polyhedral dual of the tetrahedral mesh in constant/polyMesh, with "
                      "the boundary faces of each cell merged into one");

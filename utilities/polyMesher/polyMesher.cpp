@@ -5,13 +5,13 @@
 #include "core/Case.hpp"
 #include "core/Log.hpp"
 #include "mesh/PolyMeshIO.hpp"
-#include "quality/MeshQuality.hpp"
 #include "workflow/MeshWorkflow.hpp"
 
 using namespace pm;
 
 int main(int argc, char** argv)
 {
+    restartWithHugePages(argv);
     ArgList args("polyMesher", "Mesh a case: system/meshDict and its surface to constant/polyMesh");
     args.addFlag("ascii", "write the mesh in ascii instead of binary");
     return runUtility(
@@ -28,17 +28,18 @@ int main(int argc, char** argv)
             writePolyMesh(mesh, foamCase.polyMeshDir(), writeOptions);
             foamCase.writeOpenFoamFiles();
 
-            const CheckMeshResults quality = checkMeshQuality(mesh);
+            const MeshVerdict& quality = summary.verdict;
             info() << "\nMesh after " << summary.lastStage << ": " << mesh.nCells() << " cells, "
                    << mesh.nFaces() << " faces, " << mesh.nPoints() << " points\n"
-                   << "    non-orthogonality max " << quality.maxNonOrth << " average "
-                   << quality.avgNonOrth << ", max skewness " << quality.maxSkewness << "\n"
+                   << "    non-orthogonality max " << quality.maxNonOrthogonality << " average "
+                   << quality.avgNonOrthogonality << ", max skewness " << quality.maxSkewness
+                   << "\n"
                    << "    " << summary.seconds << " s ("
                    << mesh.nCells() / std::max(summary.seconds, 1e-9) * 60.0
                    << " cells per minute), peak memory " << formatBytes(summary.peakMemoryBytes)
                    << " (" << double(summary.peakMemoryBytes) / std::max<label>(mesh.nCells(), 1)
                    << " bytes per cell)\n";
-            if (quality.meshOK())
+            if (quality.ok())
             {
                 info() << "    Mesh OK.\n";
                 return 0;
