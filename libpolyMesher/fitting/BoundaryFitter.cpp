@@ -41,7 +41,18 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
     logStep("template", mesh, addr, t);
 
+    // The template is valid and of good quality: the quality guard falls back on it.
+    const std::vector<Point> reference = mesh.points;
     std::vector<char> fixed(mesh.nPoints(), 0);
+    // Every later stage is held to the quality bound relative to where it started.
+    std::vector<Point> stageStart;
+    label nStageBlended = 0;
+    auto guardStage = [&]()
+    {
+        if (!options.guardQuality) return;
+        const QualityGuardResult g = guardQuality(mesh, addr, stageStart, options.guard);
+        nStageBlended += g.nBlendedPoints;
+    };
     t.reset();
     ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection);
     info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
@@ -52,18 +63,22 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     if (options.captureFeatures)
     {
         t.reset();
+        stageStart = mesh.points;
         res.features = captureFeatures(mesh, addr, surface, fixed, options.features);
         info() << "    features: " << res.features.nFeatureEdges << " surface feature edges, "
                << res.features.nCorners << " corners; " << res.features.nCornerPoints
                << " corner points, " << res.features.nEdgePoints << " edge points captured, "
                << res.features.nRejected << " moves refused\n";
+        guardStage();
         logStep("feature capture", mesh, addr, t);
     }
 
     for (int cycle = 0; cycle < options.nOptimisationCycles; ++cycle)
     {
         t.reset();
+        stageStart = mesh.points;
         const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling);
+        guardStage();
         res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
         for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
         info() << "    untangling: " << ur.nBadBefore << " bad cells -> " << ur.nBadAfter << " ("
@@ -71,7 +86,9 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                << ur.nReleasedBoundaryPoints << " boundary points released\n";
         logStep("untangling", mesh, addr, t);
         t.reset();
+        stageStart = mesh.points;
         const SmootherResult sr = smoothMesh(mesh, addr, fixed, options.smoothing, &surface);
+        guardStage();
         info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";
         logStep("smoothing", mesh, addr, t);
     }
@@ -80,6 +97,24 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
     res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
     if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, t);
+
+    if (options.guardQuality)
+    {
+        t.reset();
+        if (nStageBlended > 0)
+            info() << "    quality bound held in the stages: " << nStageBlended
+                   << " point moves cut back\n";
+        res.guard = guardQuality(mesh, addr, reference, options.guard);
+        for (const std::string& line : res.guard.releaseLog) warning("fitBoundary: " + line);
+        res.nReleasedBoundaryPoints += res.guard.nReleasedBoundaryPoints;
+        info() << "    quality guard: " << res.guard.nBadFacesBefore << " faces above the bound"
+               << " (non-orthogonality " << options.guard.maxNonOrtho << ", skewness "
+               << options.guard.maxSkewness << ") -> " << res.guard.nBadFacesAfter << " in "
+               << res.guard.nRounds << " rounds; " << res.guard.nBlendedPoints
+               << " points moved back, " << res.guard.nReleasedBoundaryPoints
+               << " of them boundary points\n";
+        logStep("quality guard", mesh, addr, t);
+    }
 
     res.distance = measureBoundaryDistance(mesh, addr, surface);
     res.stats = meshStats(mesh, addr);

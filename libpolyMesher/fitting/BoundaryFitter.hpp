@@ -11,6 +11,7 @@
 #include "fitting/FeatureCapture.hpp"
 #include "fitting/NearestSurface.hpp"
 #include "fitting/Projection.hpp"
+#include "fitting/QualityGuard.hpp"
 #include "fitting/Smoother.hpp"
 #include "fitting/Untangler.hpp"
 
@@ -25,8 +26,10 @@ struct BoundaryFitterOptions
     FeatureCaptureOptions features;
     UntanglerOptions untangling;
     SmootherOptions smoothing{10, 0.5, true, 0.0, {}}; // no face may get worse
-    int nOptimisationCycles = 2; // smoothing + untangling rounds at the end
+    int nOptimisationCycles = 2;                       // smoothing + untangling rounds at the end
     bool assignPatches = true;
+    bool guardQuality = true; // last: faces above the bound move back towards the template
+    QualityGuardOptions guard;
 };
 
 struct BoundaryFitterResult
@@ -34,7 +37,8 @@ struct BoundaryFitterResult
     ProjectionResult distance; // after fitting
     MeshStats stats;
     FeatureCaptureResult features;
-    label nReleasedBoundaryPoints = 0;
+    label nReleasedBoundaryPoints = 0; // by the untangler and the quality guard
+    QualityGuardResult guard;
 };
 
 // Fits mesh to the surface. renameDict: the meshDict's renameBoundary (may be null).

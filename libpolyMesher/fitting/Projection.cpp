@@ -91,12 +91,13 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     so.safe = options.safe;
     so.qualityGuardAngle = 90.0; // during attraction only validity matters
     const label nB = static_cast<label>(addr.boundaryPoints.size());
-    std::vector<Point> trial;
+    std::vector<Point> trial, stepStart;
     const int nTotal = options.nSteps + options.extraSteps;
     for (int step = 0; step < nTotal; ++step)
     {
         // Fraction of the remaining distance covered in this step: 1/n, 1/(n-1), ... 1.
         const double frac = step < options.nSteps ? 1.0 / (options.nSteps - step) : 1.0;
+        if (options.guardEachStep) stepStart = mesh.points;
         trial = mesh.points;
         tbb::parallel_for(label(0), nB,
                           [&](label i)
@@ -109,6 +110,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                           });
         moveSafely(mesh, addr, trial, options.safe);
         if (so.nIterations > 0) smoothMesh(mesh, addr, fixed, so, nullptr);
+        if (options.guardEachStep) guardQuality(mesh, addr, stepStart, options.stepGuard);
         if (step >= options.nSteps - 1)
         {
             const ProjectionResult r = measureBoundaryDistance(mesh, addr, surface);

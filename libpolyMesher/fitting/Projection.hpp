@@ -2,14 +2,15 @@
 // First the stairs are smoothed (Jacobi Laplacian on the graph of boundary edges), then
 // every boundary point goes to its nearest point on the surface in a few steps, each
 // followed by interior smoothing so the cells next to the boundary make room; moves
-// that would invert a decomposition tet are backed off locally (SafeMove) and retried
-// in the next step.
+// that would invert a decomposition tet are backed off locally (SafeMove), faces that
+// leave the quality bound are blended back (QualityGuard), and both retry in the next step.
 #pragma once
 
 #include <vector>
 
 #include "fitting/MeshAddressing.hpp"
 #include "fitting/NearestSurface.hpp"
+#include "fitting/QualityGuard.hpp"
 #include "fitting/SafeMove.hpp"
 #include "fitting/Smoother.hpp"
 
@@ -24,6 +25,10 @@ struct ProjectionOptions
     int interiorIterationsPerStep = 3;
     double interiorRelax = 0.5;
     SafeMoveOptions safe;
+    // After each step, faces that became worse than this bound move back towards their
+    // positions before the step (the next step tries again from there).
+    bool guardEachStep = true;
+    QualityGuardOptions stepGuard{60.0, 2.5, 200};
 };
 
 struct ProjectionResult

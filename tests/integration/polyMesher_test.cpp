@@ -222,7 +222,6 @@ TEST_P(SharedCase, MeshOK)
 }
 
 INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
-                         ::testing::Values("cutCubeOctree", "sBendOctree", "socketOctree",
-                                           "singleOrifice", "elbow_90degree", "multipleOrifices",
-                                           "asmoOctree"));
-// sawOctree (about 7 M tetrahedra) belongs to bench/, not to the test budget.
+                         ::testing::Values("cutCubeOctree", "elbow_90degree", "singleOrifice"));
+// The other shared cases take minutes each in today's boundary fitting: they are run
+// by bench/snappy/compare.py, not in the test budget.

@@ -1,0 +1,42 @@
+// QualityGuard: the last word of the fitting on mesh quality. Every face whose
+// skewness, non-orthogonality or face pyramids (OpenFOAM's checkMesh definitions) are
+// worse than the bound and than in the reference mesh (the template before fitting),
+// or one of whose cells got an inverted decomposition tet, has the points of its two cells blended back towards their reference positions,
+// step by step, until it passes. Boundary points blended back give up the surface
+// constraint; they are counted and the log says where. Deterministic: the result does
+// not depend on the thread count.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fitting/MeshAddressing.hpp"
+
+namespace pm
+{
+struct QualityGuardOptions
+{
+    double maxNonOrtho = 65.0; // degrees
+    double maxSkewness = 3.0;
+    int maxRounds = 200;
+};
+
+struct QualityGuardResult
+{
+    label nBadFacesBefore = 0;
+    label nBadFacesAfter = 0; // still above the bound (also bad in the reference)
+    label nBlendedPoints = 0; // points moved back, all or part of the way
+    label nReleasedBoundaryPoints = 0;
+    int nRounds = 0;
+    std::vector<std::string> releaseLog; // a summary and the first few points
+};
+
+// Skewness of face f (OpenFOAM v1912 definition) given the cell centres.
+double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points,
+                    const std::vector<Point>& cellCentres, label f);
+
+// reference: a position for every point in which the mesh was acceptable.
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
+                                const std::vector<Point>& reference,
+                                const QualityGuardOptions& options = {});
+} // namespace pm
