@@ -1,67 +1,22 @@
 #include "fitting/NearestSurface.hpp"
 
+#include "surface/TriangleGeometry.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace pm
 {
+// The geometry lives in surface/TriangleGeometry.hpp (the BVH uses the same); these
+// names stay for the fitting code and its tests.
 Point closestPointOnSegment(const Point& p, const Point& a, const Point& b)
 {
-    const Vector ab = b - a;
-    const double l2 = ab.squaredNorm();
-    if (l2 <= VSMALL) return a;
-    const double t = std::clamp((p - a).dot(ab) / l2, 0.0, 1.0);
-    return a + t * ab;
+    return tri::nearestOnSegment(p, a, b);
 }
 
 Point closestPointOnTriangle(const Point& p, const Point& a, const Point& b, const Point& c)
 {
-    const Vector ab = b - a;
-    const Vector ac = c - a;
-    const Vector ap = p - a;
-    const double d1 = ab.dot(ap);
-    const double d2 = ac.dot(ap);
-    if (d1 <= 0.0 && d2 <= 0.0) return a;
-    const Vector bp = p - b;
-    const double d3 = ab.dot(bp);
-    const double d4 = ac.dot(bp);
-    if (d3 >= 0.0 && d4 <= d3) return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0)
-    {
-        const double den = d1 - d3;
-        return den > VSMALL ? Point(a + (d1 / den) * ab) : a;
-    }
-    const Vector cp = p - c;
-    const double d5 = ab.dot(cp);
-    const double d6 = ac.dot(cp);
-    if (d6 >= 0.0 && d5 <= d6) return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0)
-    {
-        const double den = d2 - d6;
-        return den > VSMALL ? Point(a + (d2 / den) * ac) : a;
-    }
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0)
-    {
-        const double den = (d4 - d3) + (d5 - d6);
-        return den > VSMALL ? Point(b + ((d4 - d3) / den) * (c - b)) : b;
-    }
-    const double sum = va + vb + vc;
-    if (std::abs(sum) <= VSMALL)
-    {
-        // Degenerate triangle: nearest of its edges.
-        Point best = closestPointOnSegment(p, a, b);
-        for (const Point& q : {closestPointOnSegment(p, b, c), closestPointOnSegment(p, c, a)})
-        {
-            if ((q - p).squaredNorm() < (best - p).squaredNorm()) best = q;
-        }
-        return best;
-    }
-    const double v = vb / sum;
-    const double w = vc / sum;
-    return a + v * ab + w * ac;
+    return tri::nearestOnTriangle(p, a, b, c);
 }
 
 NearestHit BruteForceNearest::nearest(const Point& p) const

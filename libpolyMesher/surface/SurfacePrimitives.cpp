@@ -11,16 +11,6 @@ namespace pm
 {
 namespace
 {
-label findOrAddPatch(TriSurface& s, const std::string& name)
-{
-    for (label p = 0; p < static_cast<label>(s.patches.size()); ++p)
-    {
-        if (s.patches[p].name == name) return p;
-    }
-    s.patches.push_back({name, "patch"});
-    return static_cast<label>(s.patches.size()) - 1;
-}
-
 // Adds triangle (a, b, c), reversed if its normal points against `outward`: the
 // generators then never have to get the winding right by hand.
 void addOriented(TriSurface& s, label a, label b, label c, const Vector& outward, label patch)
@@ -88,8 +78,8 @@ TriSurface makeBox(const Point& lo, const Point& hi, int nDiv, const std::string
         const int a2 = (axis + 2) % 3;
         for (int side = 0; side < 2; ++side)
         {
-            const label patch = findOrAddPatch(
-                s, onePatchPerSide ? patchName + sideNames[2 * axis + side] : patchName);
+            const label patch = s.findOrAddPatch(
+                onePatchPerSide ? patchName + sideNames[2 * axis + side] : patchName);
             Vector outward = Vector::Zero();
             outward[axis] = side == 0 ? -1.0 : 1.0;
             for (int u = 0; u < nDiv; ++u)
@@ -119,7 +109,7 @@ TriSurface makeSphere(const Point& centre, double radius, int levels, const std:
 {
     if (radius <= 0) fatal("makeSphere: radius must be positive");
     TriSurface s;
-    const label patch = findOrAddPatch(s, patchName);
+    const label patch = s.findOrAddPatch(patchName);
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
     std::vector<Point> p = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                             {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
@@ -171,9 +161,9 @@ TriSurface makeCylinder(const Point& p0, const Point& p1, double radius, int nCi
     const double length = axis.norm();
     if (length <= 0) fatal("makeCylinder: the two end points coincide");
     TriSurface s;
-    const label wall = findOrAddPatch(s, patchName);
-    const label cap0 = findOrAddPatch(s, patchName + "Cap0");
-    const label cap1 = findOrAddPatch(s, patchName + "Cap1");
+    const label wall = s.findOrAddPatch(patchName);
+    const label cap0 = s.findOrAddPatch(patchName + "Cap0");
+    const label cap1 = s.findOrAddPatch(patchName + "Cap1");
     // Axial divisions so that the side triangles are not slivers.
     const int nAxial = std::max(1, static_cast<int>(std::ceil(length / (2 * pi * radius / nCirc))));
     for (int a = 0; a <= nAxial; ++a)
@@ -200,7 +190,7 @@ TriSurface makeTorus(const Point& centre, double R, double r, int nMajor, int nM
     if (!(R > r && r > 0) || nMajor < 3 || nMinor < 3)
         fatal("makeTorus: need R > r > 0 and >= 3 segments");
     TriSurface s;
-    const label patch = findOrAddPatch(s, patchName);
+    const label patch = s.findOrAddPatch(patchName);
     for (int i = 0; i < nMajor; ++i)
     {
         const double phi = 2 * pi * i / nMajor;
@@ -266,9 +256,9 @@ TriSurface makeBentPipe(double radius, double legLength, double bendRadius, doub
         tangents.push_back(outDir);
     }
     TriSurface s;
-    const label wall = findOrAddPatch(s, "wall");
-    const label inlet = findOrAddPatch(s, "inlet");
-    const label outlet = findOrAddPatch(s, "outlet");
+    const label wall = s.findOrAddPatch("wall");
+    const label inlet = s.findOrAddPatch("inlet");
+    const label outlet = s.findOrAddPatch("outlet");
     // Rings share the in-plane reference direction z so they do not twist.
     for (std::size_t a = 0; a < centres.size(); ++a)
     {
@@ -351,9 +341,9 @@ TriSurface makeExtrudedPolygon(const std::vector<std::array<double, 2>>& outline
     capTris.push_back({left[0], left[1], left[2]});
 
     TriSurface s;
-    const label bottom = findOrAddPatch(s, patchName + "Bottom");
-    const label top = findOrAddPatch(s, patchName + "Top");
-    const label sides = findOrAddPatch(s, patchName + "Sides");
+    const label bottom = s.findOrAddPatch(patchName + "Bottom");
+    const label top = s.findOrAddPatch(patchName + "Top");
+    const label sides = s.findOrAddPatch(patchName + "Sides");
     for (label i = 0; i < n; ++i) s.points.emplace_back(outline[i][0], outline[i][1], z0);
     for (label i = 0; i < n; ++i) s.points.emplace_back(outline[i][0], outline[i][1], z1);
     for (const auto& t : capTris)
@@ -379,7 +369,7 @@ void appendSurface(TriSurface& a, const TriSurface& b)
     std::vector<label> patchMap(b.patches.size());
     for (std::size_t p = 0; p < b.patches.size(); ++p)
     {
-        patchMap[p] = findOrAddPatch(a, b.patches[p].name);
+        patchMap[p] = a.findOrAddPatch(b.patches[p].name);
         a.patches[patchMap[p]].type = b.patches[p].type;
     }
     for (label t = 0; t < b.nTriangles(); ++t)
