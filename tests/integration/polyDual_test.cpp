@@ -3,6 +3,8 @@
 // checkMesh must say "Mesh OK" on the plain and on the morphed dual.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <array>
 #include <cstdlib>
 #include <filesystem>
@@ -60,7 +62,8 @@ bool haveOpenFoam()
 
 fs::path freshCase(const std::string& name)
 {
-    const fs::path dir = fs::temp_directory_path() / ("pm_polyDual_" + name);
+    const fs::path dir =
+        fs::temp_directory_path() / ("pm_polyDual_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir / "constant");
     writeFoamFiles(dir);
@@ -221,7 +224,8 @@ TEST(PolyDualUtility, SharedCaseTemplates)
         // PM_POLYDUAL_CASES to include it here.
         if (!only && name == "sawOctree") continue;
         if (!fs::exists(entry.path() / "system/meshDict")) continue;
-        const fs::path dir = fs::temp_directory_path() / ("pm_polyDual_case_" + name);
+        const fs::path dir = fs::temp_directory_path() /
+                             ("pm_polyDual_case_" + name + "_" + std::to_string(::getpid()));
         fs::remove_all(dir);
         fs::copy(entry.path(), dir, fs::copy_options::recursive);
         writeFoamFiles(dir);

@@ -4,6 +4,8 @@
 // solvers run on the pipe-bend mesh.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -51,7 +53,9 @@ std::string openFoam(const std::string& command)
 // A scratch copy of a tutorial (its system/ and constant/ dictionaries) or shared case.
 fs::path scratchCase(const fs::path& from, const std::string& name)
 {
-    const fs::path to = fs::temp_directory_path() / ("pm_workflow_" + name);
+    // Tests run in parallel processes, several on the same tutorial: one directory each.
+    const fs::path to =
+        fs::temp_directory_path() / ("pm_workflow_" + name + "_" + std::to_string(::getpid()));
     fs::remove_all(to);
     fs::create_directories(to);
     fs::copy(from, to, fs::copy_options::recursive);
@@ -92,7 +96,8 @@ double figure(const std::string& log, const std::string& pattern)
 // Runs polyMesher on the case and asserts OpenFOAM's checkMesh says Mesh OK.
 void meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
 {
-    const CommandResult mesher = run((binDir / "polyMesher").string() + " -case " + caseDir.string() + extra);
+    const CommandResult mesher =
+        run((binDir / "polyMesher").string() + " -case " + caseDir.string() + extra);
     ASSERT_EQ(mesher.status, 0) << mesher.output;
     if (!haveOpenFoam()) return;
     const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + caseDir.string()));
@@ -189,7 +194,8 @@ TEST(PolyMesherWorkflow, SolversRunOnThePipeBend)
     const fs::path c = generatedTutorial("pipeBend");
     meshAndJudge(c);
     fs::copy(c / "0.orig", c / "0", fs::copy_options::recursive);
-    const CommandResult potential = run(openFoam("/usr/bin/potentialFoam -writep -case " + c.string()));
+    const CommandResult potential =
+        run(openFoam("/usr/bin/potentialFoam -writep -case " + c.string()));
     ASSERT_EQ(potential.status, 0) << potential.output;
     EXPECT_NE(potential.output.find("End"), std::string::npos);
     // A few hundred SIMPLE iterations must run to the end and bring the residuals down.
