@@ -27,6 +27,50 @@ double orient(const Point& a, const Point& b, const Point& c, const Point& d)
     return (b - a).cross(c - a).dot(d - a);
 }
 
+// Patch of each peeled vertex (internal, without a cell) for the default patch rule: that
+// of the nearest boundary vertex in edge hops (the lowest patch on ties), spread from the
+// boundary in rounds so the answer does not depend on the order of the tets.
+std::vector<label> peeledVertexPatches(const TetMesh& tm, const std::vector<char>& onBoundary,
+                                       const std::vector<char>& noCell)
+{
+    const label nP = tm.nPoints();
+    std::vector<label> patch(nP, -1);
+    for (std::size_t i = 0; i < tm.boundaryTriangles.size(); ++i)
+    {
+        for (label v : tm.boundaryTriangles[i])
+        {
+            const label p = tm.boundaryPatch[i];
+            if (patch[v] < 0 || p < patch[v]) patch[v] = p;
+        }
+    }
+    std::vector<label> next = patch;
+    bool changed = true;
+    while (changed)
+    {
+        changed = false;
+        for (const auto& t : tm.tets)
+        {
+            for (label a : t)
+            {
+                if (patch[a] >= 0 || onBoundary[a] || !noCell[a]) continue;
+                for (label b : t)
+                {
+                    if (patch[b] >= 0 && (next[a] < 0 || patch[b] < next[a])) next[a] = patch[b];
+                }
+            }
+        }
+        for (label v = 0; v < nP; ++v)
+        {
+            if (patch[v] < 0 && next[v] >= 0)
+            {
+                patch[v] = next[v];
+                changed = true;
+            }
+        }
+    }
+    return patch;
+}
+
 std::string pointText(const Point& p)
 {
     std::ostringstream os;
@@ -219,10 +263,26 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
 
     // Boundary vertices, and a cell per internal vertex in vertex order (so cell order
     // follows vertex order and the (lower, higher) edge order is upper-triangular).
-    std::vector<char> isBoundary(nP, 0);
-    for (const auto& tri : tm.boundaryTriangles)
+    // isBoundary: no cell at this vertex (on the boundary, or peeled by cellVertex).
+    std::vector<char> isBoundary = pointsWithoutCell(tm);
+    const std::vector<char> onBoundary = isBoundary;
+    const bool masked = !options.cellVertex.empty();
+    if (masked && static_cast<label>(options.cellVertex.size()) != nP)
     {
-        for (label v : tri) isBoundary[v] = 1;
+        fatal("polyDual: cellVertex has " + std::to_string(options.cellVertex.size()) +
+              " flags for a tet mesh of " + std::to_string(nP) + " points");
+    }
+    label nPeeled = 0;
+    if (masked)
+    {
+        for (label v = 0; v < nP; ++v)
+        {
+            if (!isBoundary[v] && !options.cellVertex[v])
+            {
+                isBoundary[v] = 1;
+                ++nPeeled;
+            }
+        }
     }
     std::vector<label> cellOf(nP, -1);
     label nCells = 0;
@@ -410,6 +470,7 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
         // Boundary triangles at each boundary vertex (CSR), for the default rule.
         std::vector<label> triStart, triList;
         std::vector<Point> triCentre;
+        std::vector<label> peeledPatch; // patch of each peeled vertex (default rule)
         if (!byCallback)
         {
             triStart.assign(nP + 1, 0);
@@ -428,6 +489,7 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
                 for (label v : tri) triList[fill[v]++] = i;
                 triCentre[i] = (tm.points[tri[0]] + tm.points[tri[1]] + tm.points[tri[2]]) / 3.0;
             }
+            if (nPeeled > 0) peeledPatch = peeledVertexPatches(tm, onBoundary, isBoundary);
         }
         parallelRange(
             nBoundary,
@@ -449,6 +511,7 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
                 else
                 {
                     const label bv = isBoundary[edgeA[e]] ? edgeA[e] : edgeB[e];
+                    if (!onBoundary[bv]) patch = peeledPatch[bv];
                     double best = GREAT;
                     for (label j = triStart[bv]; j < triStart[bv + 1]; ++j)
                     {
@@ -552,7 +615,8 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
         stats->nTets = nT;
         stats->nTetPoints = nP;
         stats->nInternalVertices = nCells;
-        stats->nBoundaryVertices = nP - nCells;
+        stats->nBoundaryVertices = nP - nCells - nPeeled;
+        stats->nPeeledVertices = nPeeled;
         stats->nEdges = nEdges;
         stats->nInternalFaces = nInternal;
         stats->nBoundaryFaces = nBoundary;
@@ -587,5 +651,29 @@ std::vector<label> boundaryFacesPerCellHistogram(const PolyMesh& mesh)
         ++counts[n];
     }
     return counts;
+}
+std::vector<char> pointsWithoutCell(const TetMesh& tm)
+{
+    std::vector<char> noCell(tm.nPoints(), 1);
+    for (const auto& t : tm.tets)
+    {
+        for (label v : t) noCell[v] = 0;
+    }
+    for (const auto& tri : tm.boundaryTriangles)
+    {
+        for (label v : tri) noCell[v] = 1;
+    }
+    return noCell;
+}
+
+std::vector<label> dualCellVertices(const TetMesh& tm, const std::vector<char>& cellVertex)
+{
+    const std::vector<char> onBoundary = pointsWithoutCell(tm);
+    std::vector<label> vertices;
+    for (label v = 0; v < tm.nPoints(); ++v)
+    {
+        if (!onBoundary[v] && (cellVertex.empty() || cellVertex[v])) vertices.push_back(v);
+    }
+    return vertices;
 }
 } // namespace pm

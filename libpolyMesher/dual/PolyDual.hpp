@@ -56,6 +56,11 @@ struct PolyDualOptions
     std::vector<Patch> patches;
     // Keep patches that receive no face (OpenFOAM allows 0-size patches).
     bool keepEmptyPatches = true;
+    // Which internal vertices become cells (one flag per tet mesh point); empty = all.
+    // An internal vertex without a cell is "peeled": the edges from cells to it give
+    // boundary faces (closed rings around the edge), so the domain shrinks there by one
+    // dual cell. Boundary morphing uses this to drop cells whose boundary cannot be merged.
+    std::vector<char> cellVertex;
 };
 
 struct PolyDualStats
@@ -64,7 +69,8 @@ struct PolyDualStats
     label nTetPoints = 0;
     label nInternalVertices = 0; // = cells
     label nBoundaryVertices = 0;
-    label nEdges = 0; // edges with at least one internal end
+    label nPeeledVertices = 0; // internal vertices without a cell (cellVertex)
+    label nEdges = 0;          // edges with at least one internal end
     label nInternalFaces = 0;
     label nBoundaryFaces = 0;
     label nDualPoints = 0;
@@ -79,4 +85,12 @@ PolyMesh polyDual(const TetMesh& tets, const PolyDualOptions& options = {},
 std::vector<label> faceSizeHistogram(const PolyMesh& mesh);
 // Boundary faces per cell histogram over the cells with at least one boundary face.
 std::vector<label> boundaryFacesPerCellHistogram(const PolyMesh& mesh);
+
+// The tet mesh point of each cell of polyDual(tm, options): the cell vertices in point
+// order (the internal vertices allowed by options.cellVertex).
+std::vector<label> dualCellVertices(const TetMesh& tm, const std::vector<char>& cellVertex = {});
+
+// Per point: 1 where the point can have no dual cell: it lies on a boundary triangle of
+// the tet mesh, or no tet uses it.
+std::vector<char> pointsWithoutCell(const TetMesh& tm);
 } // namespace pm

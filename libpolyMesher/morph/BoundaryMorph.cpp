@@ -678,6 +678,7 @@ PolyMesh morphBoundary(const PolyMesh& mesh, const BoundaryMorphOptions& options
     std::vector<char> allowed(mesh.nCells(), 1);
     PassResult res;
     label splitBack = 0, stillBad = 0, contacts = 0;
+    std::vector<label> stillBadCells;
     double worst = 0.0;
     int pass = 0;
     while (true)
@@ -690,6 +691,7 @@ PolyMesh morphBoundary(const PolyMesh& mesh, const BoundaryMorphOptions& options
         if (pass >= options.maxPasses)
         {
             stillBad = static_cast<label>(bad.size());
+            stillBadCells = std::move(bad);
             break;
         }
         for (label c : bad) allowed[c] = 0;
@@ -721,6 +723,7 @@ PolyMesh morphBoundary(const PolyMesh& mesh, const BoundaryMorphOptions& options
         stats->nDisconnectedCells = res.disconnected;
         stats->nSplitBack = splitBack;
         stats->nStillBad = stillBad;
+        stats->stillBadCells = std::move(stillBadCells);
         stats->nRemovedPoints = mesh.nPoints() - res.mesh.nPoints();
         stats->nEdgePoints = res.edgePoints;
         stats->nMultiEdgeContacts = contacts;

@@ -47,10 +47,11 @@ struct BoundaryMorphStats
     // Cells whose boundary faces are in several pieces (no shared edges between them,
     // e.g. at a concave stair of the template): each piece is merged on its own.
     label nDisconnectedCells = 0;
-    label nSplitBack = 0;     // cells split back (warped or inverted after merging)
-    label nStillBad = 0;      // cells still warped/inverted after maxPasses (left merged)
-    label nRemovedPoints = 0; // points gone: inside merged faces and merged edges
-    label nEdgePoints = 0;    // of which: two-edge points removed by edge merging
+    label nSplitBack = 0;             // cells split back (warped or inverted after merging)
+    label nStillBad = 0;              // cells still warped/inverted after maxPasses (left merged)
+    std::vector<label> stillBadCells; // those cells
+    label nRemovedPoints = 0;         // points gone: inside merged faces and merged edges
+    label nEdgePoints = 0;            // of which: two-edge points removed by edge merging
     // (merged face, other face) pairs sharing more than one edge: where the other
     // face alternates between boundary and inside around its edge (template corners),
     // or where removing the point would leave a face with fewer than 3 points.

@@ -8,7 +8,7 @@
 #include "dual/PolyDual.hpp"
 #include "fitting/BoundaryFitter.hpp"
 #include "fitting/PatchAssignment.hpp"
-#include "morph/BoundaryMorph.hpp"
+#include "morph/TemplateMorph.hpp"
 #include "octree/Octree.hpp"
 #include "octree/OctreeSettings.hpp"
 #include "surface/SurfaceIO.hpp"
@@ -101,7 +101,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     printTetTemplateQuality(tets, tetTemplateQuality(tets), info());
     stageFooter(timer);
 
-    stageHeader("Polyhedral dual");
+    stageHeader("Polyhedral dual and boundary morph");
     timer.reset();
     PolyDualOptions dualOptions;
     for (const SurfacePatch& p : surface.patches)
@@ -114,29 +114,36 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     dualOptions.patchOfFace = [&search](const Point& c) { return search.nearest(c).patch; };
     dualOptions.keepEmptyPatches = false;
     PolyMesh mesh;
+    std::string done = "templateGeneration";
+    std::optional<MeshVerdict> verdict; // of the mesh as it stands, once computed
     {
         const TetMesh tetMesh = tetMeshFromTets(std::move(tets.points), std::move(tets.tets));
         tets = TetTemplate(); // the template is not needed any more
-        PolyDualStats dualStats;
-        mesh = polyDual(tetMesh, dualOptions, &dualStats);
-        info() << "    cells " << mesh.nCells() << ", faces " << mesh.nFaces() << ", points "
-               << mesh.nPoints() << "\n";
-    }
-    stageFooter(timer);
-    std::string done = "templateGeneration";
-    std::optional<MeshVerdict> verdict; // of the mesh as it stands, once computed
-
-    if (lastStage >= stageIndex("surfaceTopology"))
-    {
-        stageHeader("Boundary morph");
-        timer.reset();
-        BoundaryMorphStats morphStats;
-        mesh = morphBoundary(mesh, {}, &morphStats);
-        info() << "    merged faces " << morphStats.nMergedFaces << " in "
-               << morphStats.nMergedCells << " cells, split back " << morphStats.nSplitBack
-               << ", still bad " << morphStats.nStillBad << "\n";
-        stageFooter(timer);
-        done = "surfaceTopology";
+        if (lastStage < stageIndex("surfaceTopology"))
+        {
+            PolyDualStats dualStats;
+            mesh = polyDual(tetMesh, dualOptions, &dualStats);
+            info() << "    cells " << mesh.nCells() << ", faces " << mesh.nFaces() << ", points "
+                   << mesh.nPoints() << "\n";
+            stageFooter(timer);
+        }
+        else
+        {
+            // The dual and the boundary morph are one stage: cells whose boundary cannot
+            // merge into one face are peeled before the dual is made.
+            TemplateMorphStats morphStats;
+            mesh = dualAndMorph(tetMesh, dualOptions, {}, &morphStats);
+            info() << "    cells " << mesh.nCells() << ", faces " << mesh.nFaces() << ", points "
+                   << mesh.nPoints() << "\n";
+            printTemplateMorphStats(morphStats, info());
+            if (morphStats.nMultiFaceCells > 0)
+            {
+                warning(std::to_string(morphStats.nMultiFaceCells) +
+                        " boundary cells keep more than one boundary face");
+            }
+            stageFooter(timer);
+            done = "surfaceTopology";
+        }
     }
 
     if (lastStage >= stageIndex("surfaceProjection"))

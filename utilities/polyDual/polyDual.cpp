@@ -15,7 +15,7 @@
 #include "core/Log.hpp"
 #include "dual/PolyDual.hpp"
 #include "mesh/PolyMeshIO.hpp"
-#include "morph/BoundaryMorph.hpp"
+#include "morph/TemplateMorph.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
 
@@ -23,19 +23,18 @@ namespace fs = std::filesystem;
 
 namespace
 {
-std::string histogramText(const std::vector<pm::label>& counts)
-{
-    std::ostringstream os;
-    for (std::size_t n = 0; n < counts.size(); ++n)
-    {
-        if (counts[n] > 0) os << "        " << std::setw(3) << n << " : " << counts[n] << '\n';
-    }
-    return os.str();
-}
-
 std::string memoryText()
 {
     return pm::formatBytes(pm::peakMemoryBytes());
+}
+
+void printDualStats(const pm::PolyMesh& mesh, const pm::PolyDualStats& ds)
+{
+    pm::info() << "Dual: " << mesh.nCells() << " cells (internal vertices), " << ds.nInternalFaces
+               << " internal and " << ds.nBoundaryFaces << " boundary faces, " << ds.nDualPoints
+               << " points; " << ds.nBoundaryVertices << " boundary vertices, "
+               << ds.nPeeledVertices << " peeled, " << ds.nDroppedTets
+               << " all-boundary tets give nothing; " << ds.seconds << " s" << std::endl;
 }
 } // namespace
 
@@ -47,6 +46,7 @@ int main(int argc, char** argv)
                      "the boundary faces of each cell merged into one");
     args.addFlag("noMorph", "write the plain dual (no merging of boundary faces)");
     args.addFlag("noSurface", "take patches from the tet mesh even if meshDict names a surface");
+    args.addFlag("noPeel", "do not peel cells whose boundary cannot merge into one face");
     args.addFlag("splitByPatch", "keep one merged boundary face per patch a cell touches");
     args.addFlag("noMergeEdges", "merge boundary faces but keep the points on their edges");
     args.addOption("maxWarp", "degrees",
@@ -113,53 +113,39 @@ int main(int argc, char** argv)
                 }
             }
 
-            pm::PolyDualStats ds;
-            pm::PolyMesh mesh = pm::polyDual(tets, dualOptions, &ds);
-            pm::info() << "Dual: " << mesh.nCells() << " cells (internal vertices), "
-                       << mesh.nFaces() << " faces (" << ds.nInternalFaces << " internal, "
-                       << ds.nBoundaryFaces << " boundary), " << mesh.nPoints() << " points; "
-                       << ds.nBoundaryVertices << " boundary vertices and " << ds.nDroppedTets
-                       << " all-boundary tets give nothing; " << ds.seconds << " s, peak memory "
-                       << memoryText() << std::endl;
-            pm::info() << "    Boundary faces per cell (before morph):\n"
-                       << histogramText(pm::boundaryFacesPerCellHistogram(mesh));
-
-            if (!a.found("noMorph"))
+            pm::PolyMesh mesh;
+            if (a.found("noMorph"))
             {
-                pm::BoundaryMorphOptions mo;
-                mo.splitByPatch = a.found("splitByPatch");
-                mo.mergeEdges = !a.found("noMergeEdges");
-                mo.maxWarpAngle = a.optionScalar("maxWarp", mo.maxWarpAngle);
-                pm::BoundaryMorphStats ms;
-                mesh = pm::morphBoundary(mesh, mo, &ms);
-                pm::info() << "Morph: " << ms.nBoundaryCells << " boundary cells, "
-                           << ms.nMergedFaces << " merged faces in " << ms.nMergedCells
-                           << " cells, " << ms.nEdgePoints << " edge points removed ("
-                           << ms.nRemovedPoints << " points in all); " << ms.passes << " passes, "
-                           << ms.seconds << " s, peak memory " << memoryText() << std::endl;
-                pm::info() << "    left unmerged: " << ms.nNotDisc << " not a disc, "
-                           << ms.nTooFewNeighbours << " bordering < 3 faces, "
-                           << ms.nAllBoundaryCells << " cells without internal faces; "
-                           << ms.nDisconnectedCells << " cells touch the boundary in several pieces"
-                           << std::endl;
-                pm::info() << "    warped (> " << mo.maxWarpAngle
-                           << " deg) or inverted: " << ms.nSplitBack << " cells split back, "
-                           << ms.nStillBad << " still bad; worst warp kept " << ms.maxWarpAngle
-                           << " deg; " << ms.nMultiEdgeContacts
-                           << " merged faces share several edges with one face" << std::endl;
-                pm::info() << "    Boundary faces per cell (after morph):\n"
-                           << histogramText(ms.facesPerCellAfter);
-                if (ms.nStillBad > 0)
+                pm::PolyDualStats ds;
+                mesh = pm::polyDual(tets, dualOptions, &ds);
+                printDualStats(mesh, ds);
+                pm::info() << "    Boundary faces per cell:\n"
+                           << pm::histogramText(pm::boundaryFacesPerCellHistogram(mesh));
+            }
+            else
+            {
+                pm::TemplateMorphOptions mo;
+                mo.peel = !a.found("noPeel");
+                mo.morph.splitByPatch = a.found("splitByPatch");
+                mo.morph.mergeEdges = !a.found("noMergeEdges");
+                mo.morph.maxWarpAngle = a.optionScalar("maxWarp", mo.morph.maxWarpAngle);
+                pm::TemplateMorphStats ms;
+                mesh = pm::dualAndMorph(tets, dualOptions, mo, &ms);
+                printDualStats(mesh, ms.dual);
+                pm::info() << "Morph: peak memory " << memoryText() << std::endl;
+                pm::printTemplateMorphStats(ms, pm::info());
+                if (ms.nMultiFaceCells > 0 && !mo.morph.splitByPatch)
                 {
-                    pm::warning(std::to_string(ms.nStillBad) +
-                                " cells still have a warped or inverted merged face");
+                    pm::warning(std::to_string(ms.nMultiFaceCells) +
+                                " boundary cells keep more than one boundary face");
                 }
             }
 
             pm::info() << "Mesh: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
                        << mesh.nInternalFaces() << " internal), " << mesh.nPoints() << " points"
                        << std::endl;
-            pm::info() << "    Vertices per face:\n" << histogramText(pm::faceSizeHistogram(mesh));
+            pm::info() << "    Vertices per face:\n"
+                       << pm::histogramText(pm::faceSizeHistogram(mesh));
             for (const auto& p : mesh.patches)
             {
                 pm::info() << "    patch " << p.name << " (" << p.type << "): " << p.size
