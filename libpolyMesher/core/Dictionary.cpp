@@ -778,6 +778,11 @@ std::string Dictionary::write(int indent) const
         }
         out += ";\n";
     }
+    // A reader takes EF BB BF at the very start of a text for a UTF-8 byte-order mark and
+    // drops it, so a first keyword that begins with U+FEFF must not stand at byte 0. It is
+    // not quoted instead: a quoted keyword is a regex key in OpenFOAM.
+    if (indent == 0 && out.compare(0, 3, "\xEF\xBB\xBF") == 0)
+        out.insert(0, "// the first keyword begins with U+FEFF (not a byte-order mark)\n");
     return out;
 }
 

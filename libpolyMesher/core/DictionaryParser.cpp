@@ -46,6 +46,15 @@ std::string quoteForMessage(const Token& token)
     return "'" + text + "'";
 }
 
+// A keyword as messages show it: control bytes (a NUL would cut the message) as '?'.
+std::string shownKeyword(const std::string& keyword)
+{
+    std::string text = keyword.size() > 60 ? keyword.substr(0, 57) + "..." : keyword;
+    for (char& c : text)
+        if (static_cast<unsigned char>(c) < 32 || c == 127) c = '?';
+    return text;
+}
+
 std::string readWholeFile(const std::filesystem::path& file, const std::string& fromFile,
                           int fromLine)
 {
@@ -627,6 +636,13 @@ void DictionaryParser::readPrimitive(DictionaryLexer& lexer, const std::string& 
                     dictVariable = var;
                     return;
                 }
+                // Among other tokens outside brackets its entries' ';' would end the entry
+                // when the value is read again, so only a whole value or a bracketed one.
+                if (open.empty())
+                    fail(file, token.line,
+                         "variable '" + token.text + "' in entry '" + shownKeyword(keyword) +
+                             "' names a dictionary: it must be the whole value ('key " +
+                             token.text + ";') or stand inside ( ) or { }");
                 // Inside a value (a dictionary in a list), the dictionary's entries as tokens.
                 const std::vector<Token> contents = dictionaryTokens(var->dict(), token.line);
                 chargeBudget(contents.size(), file, token.line);

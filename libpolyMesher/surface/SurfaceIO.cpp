@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -529,10 +530,9 @@ TriSurface parseObj(std::string_view text, const std::string& src, const std::st
         }
         else if (kw == "g" || kw == "o")
         {
-            std::string name(w.rest());
-            if (const size_t sp = name.find_first_of(" \t"); sp != std::string::npos)
-                name.resize(sp);
-            group = name.empty() ? defaultPatch : name;
+            // The first name is the patch ("g a b" puts the faces in groups a and b).
+            std::string_view name;
+            group = w.next(name) ? std::string(name) : defaultPatch;
             patch = noLabel;
         }
         else if (kw == "f")
@@ -549,10 +549,13 @@ TriSurface parseObj(std::string_view text, const std::string& src, const std::st
                 const long long nv = static_cast<long long>(s.points.size());
                 if (idx < 0)
                 {
-                    if (-idx > nv)
+                    // OBJ relative index: -1 is the last vertex defined above this line.
+                    // (Compared as idx < -nv: negating idx overflows for the smallest value.)
+                    if (idx < -nv)
                         fatalIn(src, ln,
-                                "face refers to vertex " + std::to_string(idx) + " but only " +
-                                    std::to_string(nv) + " vertices are defined before it");
+                                "face refers to relative vertex " + shown(vtok) + " but only " +
+                                    std::to_string(nv) + " vertices are defined before line " +
+                                    std::to_string(ln));
                     idx = nv + idx;
                 }
                 else if (idx == 0)
@@ -592,6 +595,45 @@ TriSurface parseObj(std::string_view text, const std::string& src, const std::st
     return s;
 }
 
+namespace
+{
+// Whether parseObj reads "g name" back as exactly this name: one word (no white space),
+// not ending in a backslash (that would continue the line onto the next).
+bool objNameReadsBack(const std::string& name)
+{
+    if (name.empty() || name.back() == '\\') return false;
+    for (char c : name)
+        if (isSpace(c)) return false;
+    return true;
+}
+
+// The group name written for each patch: its own name when that reads back, else the
+// name with white space and trailing backslashes made '_' (then _2, _3... until unique).
+std::vector<std::string> objGroupNames(const TriSurface& s, const std::vector<bool>& used)
+{
+    std::vector<std::string> names(used.size());
+    std::set<std::string> taken;
+    for (size_t p = 0; p < used.size(); ++p)
+    {
+        const std::string& name = s.nPatches() ? s.patches[p].name : std::string("patch0");
+        if (used[p] && objNameReadsBack(name) && taken.insert(name).second) names[p] = name;
+    }
+    for (size_t p = 0; p < used.size(); ++p)
+    {
+        if (!used[p] || !names[p].empty()) continue;
+        std::string base = s.nPatches() ? s.patches[p].name : std::string();
+        for (char& c : base)
+            if (isSpace(c)) c = '_';
+        for (size_t k = base.size(); k > 0 && base[k - 1] == '\\'; --k) base[k - 1] = '_';
+        if (base.empty()) base = "patch" + std::to_string(p);
+        std::string name = base;
+        for (int k = 2; !taken.insert(name).second; ++k) name = base + "_" + std::to_string(k);
+        names[p] = name;
+    }
+    return names;
+}
+} // namespace
+
 std::string formatObj(const TriSurface& s)
 {
     std::string out = "# polyMesher surface: " + std::to_string(s.nPoints()) + " points, " +
@@ -605,10 +647,13 @@ std::string formatObj(const TriSurface& s)
     std::vector<std::vector<label>> byPatch(std::max<label>(s.nPatches(), 1));
     for (label t = 0; t < s.nTriangles(); ++t)
         byPatch[s.nPatches() ? s.trianglePatch[t] : 0].push_back(t);
+    std::vector<bool> used(byPatch.size());
+    for (size_t p = 0; p < byPatch.size(); ++p) used[p] = !byPatch[p].empty();
+    const std::vector<std::string> groupNames = objGroupNames(s, used);
     for (size_t p = 0; p < byPatch.size(); ++p)
     {
         if (byPatch[p].empty()) continue;
-        out += "g " + (s.nPatches() ? s.patches[p].name : std::string("patch0")) + "\n";
+        out += "g " + groupNames[p] + "\n";
         for (label t : byPatch[p])
         {
             out += "f";

@@ -675,3 +675,50 @@ TEST(DictionaryFuzzRegression, ByteOrderMarkInsideAKeyword)
     EXPECT_FALSE(d.find("\xEF\xBB\xBFkey")->isPattern());
     EXPECT_TRUE(d == Dictionary::parse(d.write(), "written")) << d.write();
 }
+
+// Found by fuzz_dictionary (corpus/fuzz_dictionary/regression-bom-keyword-at-start): a
+// keyword beginning with U+FEFF that comes first was written at byte 0, and re-reading
+// dropped its first three bytes as a byte-order mark.
+TEST(DictionaryFuzzRegression, FirstKeywordBeginningWithByteOrderMarkRoundTrips)
+{
+    const std::string key = "\xEF\xBB\xBF/esent";
+    const Dictionary d = parse("/* comment */ " + key + " \"missing\" romC;\np 2;\n");
+    ASSERT_TRUE(d.found(key));
+    EXPECT_FALSE(d.find(key)->isPattern());
+    EXPECT_FALSE(d.found("/esent"));
+    const std::string written = d.write();
+    EXPECT_NE(written.compare(0, 3, "\xEF\xBB\xBF"), 0) << written;
+    const Dictionary again = Dictionary::parse(written, "written");
+    EXPECT_TRUE(again.found(key)) << written;
+    EXPECT_FALSE(again.found("/esent")) << written;
+    EXPECT_TRUE(d == again) << written;
+    EXPECT_EQ(again.write(), written);
+    // A sub-dictionary first is the same case; a real byte-order mark is still dropped.
+    const Dictionary sub = parse(key + " { a 1; }\n");
+    EXPECT_TRUE(sub == Dictionary::parse(sub.write(), "written")) << sub.write();
+    EXPECT_TRUE(Dictionary::parse("\xEF\xBB\xBF" + written, "bom") == d);
+}
+
+// Found by fuzz_dictionary (corpus/fuzz_dictionary/regression-dict-variable-mid-value): a
+// dictionary variable among other tokens of a value put its entries' ';' into the value,
+// which then ended the entry early when the written text was read again.
+TEST(DictionaryFuzzRegression, DictionaryVariableInTheMiddleOfAValue)
+{
+    static const char text[] = "size 0.5;\ndefaults { n 3; r 1.2; }\n"
+                               "\x1f\0\0\0 b { $defaults; r 1.5; }\x08"
+                               "c $defaults; d 1;\n";
+    const std::string found(text, sizeof(text) - 1); // the NUL bytes are part of the input
+    const FatalError e = parseError(found);
+    EXPECT_TRUE(contains(e.what(), "test.dict:3")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "'$defaults'")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "names a dictionary")) << e.what();
+    const FatalError after = parseError("d { a 1; }\nx 1 $d;\n");
+    EXPECT_TRUE(contains(after.what(), "test.dict:2")) << after.what();
+    EXPECT_TRUE(contains(after.what(), "entry 'x'")) << after.what();
+    EXPECT_TRUE(contains(parseError("d { a 1; }\nx $d 2;\n").what(), "names a dictionary"));
+    // Still allowed: the whole value, and inside brackets (where the ';' stay enclosed).
+    const Dictionary d = parse("d { a 1; }\nx $d;\ny (1 { $d; });\nz { $d; b 2; }\n");
+    EXPECT_EQ(d.subDict("x").get<label>("a"), 1);
+    EXPECT_TRUE(contains(d.lookup("y").valueText(), "a 1;")) << d.lookup("y").valueText();
+    EXPECT_TRUE(d == Dictionary::parse(d.write(), "written")) << d.write();
+}

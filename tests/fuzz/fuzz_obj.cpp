@@ -1,6 +1,9 @@
-// libFuzzer target: the OBJ reader; parsed surfaces must round-trip.
+// libFuzzer target: the OBJ reader; parsed surfaces must round-trip: what formatObj writes
+// parses to the same points and triangles (grouped by patch), and writes the same again.
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <string_view>
 
 #include "core/Error.hpp"
@@ -19,7 +22,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     {
         return 0;
     }
-    const pm::TriSurface back = pm::parseObj(pm::formatObj(s), "roundtrip.obj");
-    if (back.nTriangles() != s.nTriangles() || back.nPoints() != s.nPoints()) std::abort();
+    const std::string written = pm::formatObj(s);
+    pm::TriSurface back;
+    try
+    {
+        back = pm::parseObj(written, "roundtrip.obj");
+    }
+    catch (const pm::FatalError& e)
+    {
+        std::fprintf(stderr, "written OBJ does not parse: %s\n---\n%s---\n", e.what(),
+                     written.c_str());
+        std::abort();
+    }
+    const std::string again = pm::formatObj(back);
+    if (back.nTriangles() != s.nTriangles() || back.nPoints() != s.nPoints() ||
+        back.points != s.points || again != written)
+    {
+        std::fprintf(stderr, "round trip changed the surface:\n---\n%s---\n%s---\n",
+                     written.c_str(), again.c_str());
+        std::abort();
+    }
     return 0;
 }

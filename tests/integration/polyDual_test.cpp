@@ -85,6 +85,19 @@ void dualAndCheck(const fs::path& caseDir, const fs::path& tetMesh, const std::s
     if (extra.find("-noMorph") == std::string::npos)
     {
         EXPECT_NE(out.find("Boundary faces per cell (after morph)"), std::string::npos) << out;
+        // The morph's promise, read back from the written mesh: one boundary face per cell
+        // (with -splitByPatch, one per patch the cell touches).
+        if (extra.find("-splitByPatch") == std::string::npos)
+        {
+            const pm::PolyMesh m = pm::readPolyMesh(polyMesh);
+            std::vector<pm::label> perCell(m.nCells(), 0);
+            pm::label multi = 0;
+            for (pm::label f = m.nInternalFaces(); f < m.nFaces(); ++f)
+            {
+                multi += ++perCell[m.owner[f]] == 2;
+            }
+            EXPECT_EQ(multi, 0) << "cells with several boundary faces\n" << out;
+        }
     }
     const fs::path checkLog = caseDir / ("checkMesh" + extra + ".log");
     run("/usr/bin/checkMesh -case " + caseDir.string(), checkLog);
