@@ -96,15 +96,11 @@ void Progress::advance(std::int64_t n)
     if (!active_) return;
     const std::int64_t done = done_.fetch_add(n) + n;
     const int tenths = static_cast<int>(std::min<std::int64_t>(10, done * 10 / total_));
-    int printed = printedTenths_.load();
-    while (tenths > printed)
-    {
-        if (printedTenths_.compare_exchange_weak(printed, tenths))
-        {
-            std::lock_guard<std::mutex> lock(outputMutex);
-            std::cout << ' ' << tenths * 10 << '%' << std::flush;
-            break;
-        }
-    }
+    if (tenths <= printedTenths_.load()) return;
+    // Decide and print under the lock, so that the figures come out in order.
+    std::lock_guard<std::mutex> lock(outputMutex);
+    if (tenths <= printedTenths_.load()) return;
+    printedTenths_.store(tenths);
+    std::cout << ' ' << tenths * 10 << '%' << std::flush;
 }
 } // namespace pm
