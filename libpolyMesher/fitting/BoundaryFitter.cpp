@@ -20,9 +20,10 @@ void logMeshStats(const char* step, const MeshStats& st)
 
 namespace
 {
-void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr, const Timer& t)
+void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr,
+             const FittingGeometry& geom, const Timer& t)
 {
-    logMeshStats(step, meshStats(mesh, addr));
+    logMeshStats(step, meshStats(mesh, addr, geom));
     info() << "        time " << std::fixed << std::setprecision(2) << t.seconds()
            << " s, peak memory " << formatBytes(peakMemoryBytes()) << std::defaultfloat
            << std::setprecision(6) << '\n';
@@ -39,7 +40,9 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     Timer t;
     const MeshAddressing addr(mesh);
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
-    logStep("template", mesh, addr, t);
+    // Kept up to date with mesh.points by every step below.
+    FittingGeometry geom(mesh, addr);
+    logStep("template", mesh, addr, geom, t);
 
     // The template is valid and of good quality: the quality guard falls back on it.
     const std::vector<Point> reference = mesh.points;
@@ -50,53 +53,57 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     auto guardStage = [&]()
     {
         if (!options.guardQuality) return;
-        const QualityGuardResult g = guardQuality(mesh, addr, stageStart, options.guard);
+        const QualityGuardResult g = guardQuality(mesh, addr, stageStart, options.guard, geom);
         nStageBlended += g.nBlendedPoints;
     };
     t.reset();
-    ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection);
+    ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection, geom);
     info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
            << " not on the surface, max distance " << pr.maxDistance << " ("
-           << pr.maxRelativeDistance << " of the local size)\n";
-    logStep("projection", mesh, addr, t);
+           << pr.maxRelativeDistance << " of the local size); time in moves " << std::fixed
+           << std::setprecision(2) << pr.secondsMoves << " s, interior smoothing "
+           << pr.secondsSmoothing << " s, quality guard " << pr.secondsGuard << " s, distances "
+           << pr.secondsMeasure << " s\n"
+           << std::defaultfloat << std::setprecision(6);
+    logStep("projection", mesh, addr, geom, t);
 
     if (options.captureFeatures)
     {
         t.reset();
         stageStart = mesh.points;
-        res.features = captureFeatures(mesh, addr, surface, fixed, options.features);
+        res.features = captureFeatures(mesh, addr, surface, fixed, options.features, geom);
         info() << "    features: " << res.features.nFeatureEdges << " surface feature edges, "
                << res.features.nCorners << " corners; " << res.features.nCornerPoints
                << " corner points, " << res.features.nEdgePoints << " edge points captured, "
                << res.features.nRejected << " moves refused\n";
         guardStage();
-        logStep("feature capture", mesh, addr, t);
+        logStep("feature capture", mesh, addr, geom, t);
     }
 
     for (int cycle = 0; cycle < options.nOptimisationCycles; ++cycle)
     {
         t.reset();
         stageStart = mesh.points;
-        const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling);
+        const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
         guardStage();
         res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
         for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
         info() << "    untangling: " << ur.nBadBefore << " bad cells -> " << ur.nBadAfter << " ("
                << ur.nInvertedAfter << " inverted), " << ur.nMovedPoints << " points moved, "
                << ur.nReleasedBoundaryPoints << " boundary points released\n";
-        logStep("untangling", mesh, addr, t);
+        logStep("untangling", mesh, addr, geom, t);
         t.reset();
         stageStart = mesh.points;
-        const SmootherResult sr = smoothMesh(mesh, addr, fixed, options.smoothing, &surface);
+        const SmootherResult sr = smoothMesh(mesh, addr, fixed, options.smoothing, &surface, geom);
         guardStage();
         info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";
-        logStep("smoothing", mesh, addr, t);
+        logStep("smoothing", mesh, addr, geom, t);
     }
     t.reset();
-    const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling);
+    const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
     res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
-    if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, t);
+    if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, geom, t);
 
     if (options.guardQuality)
     {
@@ -104,7 +111,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         if (nStageBlended > 0)
             info() << "    quality bound held in the stages: " << nStageBlended
                    << " point moves cut back\n";
-        res.guard = guardQuality(mesh, addr, reference, options.guard);
+        res.guard = guardQuality(mesh, addr, reference, options.guard, geom);
         for (const std::string& line : res.guard.releaseLog) warning("fitBoundary: " + line);
         res.nReleasedBoundaryPoints += res.guard.nReleasedBoundaryPoints;
         info() << "    quality guard: " << res.guard.nBadFacesBefore << " faces above the bound"
@@ -113,11 +120,17 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                << res.guard.nRounds << " rounds; " << res.guard.nBlendedPoints
                << " points moved back, " << res.guard.nReleasedBoundaryPoints
                << " of them boundary points\n";
-        logStep("quality guard", mesh, addr, t);
+        logStep("quality guard", mesh, addr, geom, t);
     }
 
     res.distance = measureBoundaryDistance(mesh, addr, surface);
-    res.stats = meshStats(mesh, addr);
+    res.stats = meshStats(mesh, addr, geom);
+    // Fidelity: distance to the surface over the local size (mean boundary edge length).
+    info() << "    fidelity: " << res.distance.nBoundaryPoints
+           << " boundary points, distance to the surface / local size: max "
+           << res.distance.maxRelativeDistance << ", 99th percentile "
+           << res.distance.p99RelativeDistance << "; " << res.distance.nAboveTolerance
+           << " points above " << fidelityTolerance << '\n';
 
     if (options.assignPatches)
     {

@@ -19,14 +19,25 @@ namespace pm
 {
 class Dictionary;
 
+// The last smoothing: boundary points too, and no face may get worse.
+inline SmootherOptions finalSmoothing()
+{
+    SmootherOptions s;
+    s.nIterations = 10;
+    s.relax = 0.5;
+    s.smoothBoundary = true;
+    s.qualityGuardAngle = 0.0;
+    return s;
+}
+
 struct BoundaryFitterOptions
 {
     ProjectionOptions projection;
     bool captureFeatures = true;
     FeatureCaptureOptions features;
     UntanglerOptions untangling;
-    SmootherOptions smoothing{10, 0.5, true, 0.0, {}}; // no face may get worse
-    int nOptimisationCycles = 2;                       // smoothing + untangling rounds at the end
+    SmootherOptions smoothing = finalSmoothing(); // no face may get worse
+    int nOptimisationCycles = 2;                  // smoothing + untangling rounds at the end
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;

@@ -73,23 +73,59 @@ struct FaceBuffer
     }
 };
 
+// Cell centre from the face pyramids; centre(i), area(i): figures of the i-th face.
+template <class FaceCentre, class FaceArea>
 Point centreFromFaces(const PolyMesh& mesh, std::span<const label> faces, label c,
-                      const FaceBuffer& fb, double& volume)
+                      const FaceCentre& centre, const FaceArea& area, double& volume)
 {
     Point cEst = Point::Zero();
-    for (std::size_t i = 0; i < faces.size(); ++i) cEst += fb.centre[i];
+    for (std::size_t i = 0; i < faces.size(); ++i) cEst += centre(i);
     cEst /= static_cast<double>(faces.size());
     double sumV = 0.0;
     Point sumVc = Point::Zero();
     for (std::size_t i = 0; i < faces.size(); ++i)
     {
-        double v3 = fb.area[i].dot(fb.centre[i] - cEst);
+        double v3 = area(i).dot(centre(i) - cEst);
         if (mesh.owner[faces[i]] != c) v3 = -v3;
         sumV += v3;
-        sumVc += v3 * (0.75 * fb.centre[i] + 0.25 * cEst);
+        sumVc += v3 * (0.75 * centre(i) + 0.25 * cEst);
     }
     volume = sumV / 3.0;
     return std::abs(sumV) > VSMALL ? Point(sumVc / sumV) : cEst;
+}
+
+template <class FaceCentre, class FaceArea>
+CellShape shapeFromFaces(const PolyMesh& mesh, std::span<const label> faces, label c,
+                         const std::vector<Point>& points, const FaceCentre& centre,
+                         const FaceArea& area)
+{
+    CellShape s;
+    s.centre = centreFromFaces(mesh, faces, c, centre, area, s.volume);
+    double minV = GREAT;
+    double sumAbs = 0.0;
+    label nTets = 0;
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+        const label f = faces[i];
+        const double sign = mesh.owner[f] == c ? -1.0 : 1.0;
+        const auto fv = mesh.face(f);
+        const Point& cf = centre(i);
+        const Vector dc = s.centre - cf;
+        const std::size_t n = fv.size();
+        for (std::size_t k = 0; k < n; ++k)
+        {
+            const Vector a = points[fv[k]] - cf;
+            const Vector b = points[fv[k + 1 == n ? 0 : k + 1]] - cf;
+            const double v = sign * a.cross(b).dot(dc) / 6.0;
+            minV = std::min(minV, v);
+            sumAbs += std::abs(v);
+            ++nTets;
+        }
+    }
+    s.minTetVolume = minV;
+    const double mean = sumAbs / std::max<label>(nTets, 1);
+    s.tetQuality = mean > VSMALL ? minV / mean : -1.0;
+    return s;
 }
 } // namespace
 
@@ -102,32 +138,114 @@ CellShape cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
     {
         faceCentreAndArea(points, mesh.face(faces[i]), fb.centre[i], fb.area[i]);
     }
-    CellShape s;
-    s.centre = centreFromFaces(mesh, faces, c, fb, s.volume);
-    double minV = GREAT;
-    double sumAbs = 0.0;
-    label nTets = 0;
-    for (std::size_t i = 0; i < faces.size(); ++i)
+    return shapeFromFaces(
+        mesh, faces, c, points, [&](std::size_t i) -> const Point& { return fb.centre[i]; },
+        [&](std::size_t i) -> const Vector& { return fb.area[i]; });
+}
+
+CellShape cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
+                             const std::vector<Point>& points,
+                             const std::vector<Point>& faceCentres,
+                             const std::vector<Vector>& faceAreas, label c)
+{
+    const auto faces = addr.cellFaces[c];
+    return shapeFromFaces(
+        mesh, faces, c, points,
+        [&](std::size_t i) -> const Point& { return faceCentres[faces[i]]; },
+        [&](std::size_t i) -> const Vector& { return faceAreas[faces[i]]; });
+}
+
+void FittingGeometry::build(const PolyMesh& mesh, const MeshAddressing& addr)
+{
+    build(mesh, addr, mesh.points);
+}
+
+void FittingGeometry::build(const PolyMesh& mesh, const MeshAddressing& addr,
+                            const std::vector<Point>& points)
+{
+    const label nF = mesh.nFaces();
+    const label nC = mesh.nCells();
+    faceCentres.resize(nF);
+    faceAreas.resize(nF);
+    cells.resize(nC);
+    tbb::parallel_for(label(0), nF,
+                      [&](label f)
+                      { faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]); });
+    tbb::parallel_for(label(0), nC,
+                      [&](label c) {
+                          cells[c] =
+                              cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
+                      });
+}
+
+void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
+                             std::span<const label> movedPoints)
+{
+    if (movedPoints.empty()) return;
+    const std::vector<Point>& points = mesh.points;
+    // Many points moved: a pass over all faces and cells, recomputing those with a moved
+    // point, is cheaper than collecting them.
+    if (movedPoints.size() * 8 > mesh.points.size())
     {
-        const label f = faces[i];
-        const double sign = mesh.owner[f] == c ? -1.0 : 1.0;
-        const auto fv = mesh.face(f);
-        const Point& cf = fb.centre[i];
-        const Vector dc = s.centre - cf;
-        for (std::size_t k = 0; k < fv.size(); ++k)
+        pointMark_.assign(mesh.nPoints(), 0);
+        for (label p : movedPoints) pointMark_[p] = 1;
+        faceMark_.resize(mesh.nFaces());
+        tbb::parallel_for(label(0), mesh.nFaces(),
+                          [&](label f)
+                          {
+                              const auto fv = mesh.face(f);
+                              char moved = 0;
+                              for (label v : fv) moved |= pointMark_[v];
+                              faceMark_[f] = moved;
+                              if (moved)
+                                  faceCentreAndArea(points, fv, faceCentres[f], faceAreas[f]);
+                          });
+        tbb::parallel_for(label(0), mesh.nCells(),
+                          [&](label c)
+                          {
+                              char moved = 0;
+                              for (label f : addr.cellFaces[c]) moved |= faceMark_[f];
+                              if (moved)
+                                  cells[c] = cellShapeFromFaces(mesh, addr, points, faceCentres,
+                                                                faceAreas, c);
+                          });
+        std::fill(faceMark_.begin(), faceMark_.end(), 0);
+        return;
+    }
+    faceMark_.resize(mesh.nFaces(), 0);
+    cellMark_.resize(mesh.nCells(), 0);
+    dirtyCells_.clear();
+    dirtyFaces_.clear();
+    for (label p : movedPoints)
+    {
+        for (label c : addr.pointCells[p])
         {
-            const Vector a = points[fv[k]] - cf;
-            const Vector b = points[fv[(k + 1) % fv.size()]] - cf;
-            const double v = sign * a.cross(b).dot(dc) / 6.0;
-            minV = std::min(minV, v);
-            sumAbs += std::abs(v);
-            ++nTets;
+            if (cellMark_[c]) continue;
+            cellMark_[c] = 1;
+            dirtyCells_.push_back(c);
+            for (label f : addr.cellFaces[c])
+            {
+                if (faceMark_[f]) continue;
+                faceMark_[f] = 1;
+                dirtyFaces_.push_back(f);
+            }
         }
     }
-    s.minTetVolume = minV;
-    const double mean = sumAbs / std::max<label>(nTets, 1);
-    s.tetQuality = mean > VSMALL ? minV / mean : -1.0;
-    return s;
+    tbb::parallel_for(std::size_t(0), dirtyFaces_.size(),
+                      [&](std::size_t i)
+                      {
+                          const label f = dirtyFaces_[i];
+                          faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]);
+                      });
+    tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
+                      [&](std::size_t i)
+                      {
+                          const label c = dirtyCells_[i];
+                          cells[c] =
+                              cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
+                      });
+    for (label f : dirtyFaces_) faceMark_[f] = 0;
+    for (label c : dirtyCells_) cellMark_[c] = 0;
 }
 
 void cellCentres(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<Point>& points,
@@ -135,69 +253,89 @@ void cellCentres(const PolyMesh& mesh, const MeshAddressing& addr, const std::ve
 {
     const label nC = mesh.nCells();
     centres.resize(nC);
-    tbb::parallel_for(label(0), nC,
-                      [&](label c)
-                      {
-                          const auto faces = addr.cellFaces[c];
-                          FaceBuffer fb(faces.size());
-                          for (std::size_t i = 0; i < faces.size(); ++i)
-                          {
-                              faceCentreAndArea(points, mesh.face(faces[i]), fb.centre[i],
-                                                fb.area[i]);
-                          }
-                          double v;
-                          centres[c] = centreFromFaces(mesh, faces, c, fb, v);
-                      });
+    tbb::parallel_for(
+        label(0), nC,
+        [&](label c)
+        {
+            const auto faces = addr.cellFaces[c];
+            FaceBuffer fb(faces.size());
+            for (std::size_t i = 0; i < faces.size(); ++i)
+            {
+                faceCentreAndArea(points, mesh.face(faces[i]), fb.centre[i], fb.area[i]);
+            }
+            double v;
+            centres[c] = centreFromFaces(
+                mesh, faces, c, [&](std::size_t i) -> const Point& { return fb.centre[i]; },
+                [&](std::size_t i) -> const Vector& { return fb.area[i]; }, v);
+        });
+}
+
+double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points, label f,
+                    const Point& cf, const Vector& sf, const Point& ownerCentre,
+                    const Point* neighbourCentre)
+{
+    const Vector cpf = cf - ownerCentre;
+    Vector sv;
+    double fd;
+    if (neighbourCentre)
+    {
+        const Vector d = *neighbourCentre - ownerCentre;
+        sv = cpf - (sf.dot(cpf) / (sf.dot(d) + ROOTVSMALL)) * d;
+        fd = 0.2 * d.norm() + ROOTVSMALL;
+    }
+    else
+    {
+        const Vector nHat = sf / (sf.norm() + VSMALL);
+        const Vector d = nHat * nHat.dot(cpf);
+        sv = cpf - d;
+        fd = 0.4 * d.norm() + ROOTVSMALL;
+    }
+    const Vector svHat = sv / (sv.norm() + VSMALL);
+    for (label v : mesh.face(f)) fd = std::max(fd, std::abs(svHat.dot(points[v] - cf)));
+    return sv.norm() / fd;
 }
 
 MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr)
 {
+    return meshStats(mesh, addr, FittingGeometry(mesh, addr));
+}
+
+MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom)
+{
     const label nC = mesh.nCells();
     const label nF = mesh.nFaces();
     const label nI = mesh.nInternalFaces();
-    std::vector<CellShape> shapes(nC);
-    tbb::parallel_for(label(0), nC,
-                      [&](label c) { shapes[c] = cellShape(mesh, addr, mesh.points, c); });
-
+    const std::vector<CellShape>& shapes = geom.cells;
+    std::vector<double> cosine(nI), skewness(nF);
+    tbb::parallel_for(label(0), nF,
+                      [&](label f)
+                      {
+                          const Point& cf = geom.faceCentres[f];
+                          const Vector& sf = geom.faceAreas[f];
+                          const Point& cp = shapes[mesh.owner[f]].centre;
+                          if (f < nI)
+                          {
+                              const Point& cn = shapes[mesh.neighbour[f]].centre;
+                              const Vector d = cn - cp;
+                              cosine[f] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+                              skewness[f] = faceSkewness(mesh, mesh.points, f, cf, sf, cp, &cn);
+                          }
+                          else
+                          {
+                              skewness[f] = faceSkewness(mesh, mesh.points, f, cf, sf, cp, nullptr);
+                          }
+                      });
     MeshStats st;
     double minCos = 1.0;
     double sumCos = 0.0;
     double maxSkew = 0.0;
     // Sequential sums keep the figures independent of the thread count.
-    for (label f = 0; f < nF; ++f)
+    for (label f = 0; f < nI; ++f)
     {
-        Point cf;
-        Vector sf;
-        faceCentreAndArea(mesh.points, mesh.face(f), cf, sf);
-        const Point& cp = shapes[mesh.owner[f]].centre;
-        const Vector cpf = cf - cp;
-        double skew;
-        if (f < nI)
-        {
-            const Vector d = shapes[mesh.neighbour[f]].centre - cp;
-            const double cosT = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
-            minCos = std::min(minCos, cosT);
-            sumCos += cosT;
-            const Vector sv = cpf - (sf.dot(cpf) / (sf.dot(d) + ROOTVSMALL)) * d;
-            double fd = 0.2 * d.norm() + ROOTVSMALL;
-            const Vector svHat = sv / (sv.norm() + VSMALL);
-            for (label v : mesh.face(f))
-                fd = std::max(fd, std::abs(svHat.dot(mesh.points[v] - cf)));
-            skew = sv.norm() / fd;
-        }
-        else
-        {
-            const Vector nHat = sf / (sf.norm() + VSMALL);
-            const Vector d = nHat * nHat.dot(cpf);
-            const Vector sv = cpf - d;
-            double fd = 0.4 * d.norm() + ROOTVSMALL;
-            const Vector svHat = sv / (sv.norm() + VSMALL);
-            for (label v : mesh.face(f))
-                fd = std::max(fd, std::abs(svHat.dot(mesh.points[v] - cf)));
-            skew = sv.norm() / fd;
-        }
-        maxSkew = std::max(maxSkew, skew);
+        minCos = std::min(minCos, cosine[f]);
+        sumCos += cosine[f];
     }
+    for (label f = 0; f < nF; ++f) maxSkew = std::max(maxSkew, skewness[f]);
     auto deg = [](double c) { return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / pi; };
     st.maxNonOrtho = nI > 0 ? deg(minCos) : 0.0;
     st.avgNonOrtho = nI > 0 ? deg(sumCos / nI) : 0.0;
@@ -213,9 +351,7 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr)
         if (shapes[c].minTetVolume > 0.0) continue;
         for (label f : addr.cellFaces[c])
         {
-            Point cf;
-            Vector sf;
-            faceCentreAndArea(mesh.points, mesh.face(f), cf, sf);
+            const Point& cf = geom.faceCentres[f];
             const double sign = mesh.owner[f] == c ? -1.0 : 1.0;
             const auto fv = mesh.face(f);
             for (std::size_t k = 0; k < fv.size(); ++k)
@@ -231,15 +367,16 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr)
 
 std::vector<label> badCells(const PolyMesh& mesh, const MeshAddressing& addr, double minQuality)
 {
-    const label nC = mesh.nCells();
-    std::vector<char> bad(nC, 0);
-    tbb::parallel_for(label(0), nC,
-                      [&](label c)
-                      { bad[c] = cellShape(mesh, addr, mesh.points, c).tetQuality < minQuality; });
+    return badCells(FittingGeometry(mesh, addr), minQuality);
+}
+
+std::vector<label> badCells(const FittingGeometry& geom, double minQuality)
+{
     std::vector<label> out;
+    const label nC = static_cast<label>(geom.cells.size());
     for (label c = 0; c < nC; ++c)
     {
-        if (bad[c]) out.push_back(c);
+        if (geom.cells[c].tetQuality < minQuality) out.push_back(c);
     }
     return out;
 }

@@ -30,9 +30,55 @@ struct CellShape
 CellShape cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
                     const std::vector<Point>& points, label c);
 
+// Face centres and areas and the shape of every cell for one set of point positions.
+// The fitting keeps one up to date while it moves points: only the faces and cells
+// around moved points are recomputed, with the same arithmetic as cellShape, so the
+// figures are bit for bit those a full recomputation would give.
+struct FittingGeometry
+{
+    std::vector<Point> faceCentres;
+    std::vector<Vector> faceAreas;
+    std::vector<CellShape> cells;
+
+    FittingGeometry() = default;
+    FittingGeometry(const PolyMesh& mesh, const MeshAddressing& addr) { build(mesh, addr); }
+    FittingGeometry(const PolyMesh& mesh, const MeshAddressing& addr,
+                    const std::vector<Point>& points)
+    {
+        build(mesh, addr, points);
+    }
+    // Everything from mesh.points, in parallel.
+    void build(const PolyMesh& mesh, const MeshAddressing& addr);
+    void build(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<Point>& points);
+    // After the points in movedPoints changed in mesh.points: their faces and cells.
+    void update(const PolyMesh& mesh, const MeshAddressing& addr,
+                std::span<const label> movedPoints);
+    bool valid(const PolyMesh& mesh) const
+    {
+        return static_cast<label>(cells.size()) == mesh.nCells() &&
+               static_cast<label>(faceCentres.size()) == mesh.nFaces();
+    }
+
+private:
+    std::vector<char> pointMark_, faceMark_, cellMark_;
+    std::vector<label> dirtyFaces_, dirtyCells_;
+};
+
+// Shape of cell c from face centres and areas already computed for points.
+CellShape cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
+                             const std::vector<Point>& points,
+                             const std::vector<Point>& faceCentres,
+                             const std::vector<Vector>& faceAreas, label c);
+
 // Centres only (OpenFOAM definition), for all cells, in parallel.
 void cellCentres(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<Point>& points,
                  std::vector<Point>& centres);
+
+// Skewness of face f (OpenFOAM v1912 definition) from its centre and area and the
+// centres of its cells (neighbourCentre null for a boundary face).
+double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points, label f,
+                    const Point& cf, const Vector& sf, const Point& ownerCentre,
+                    const Point* neighbourCentre);
 
 // The figures every fitting step logs.
 struct MeshStats
@@ -45,7 +91,10 @@ struct MeshStats
     double minTetQuality = 1.0;
 };
 MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr);
+// The same from a geometry that is up to date with mesh.points.
+MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom);
 
 // Cells whose tet quality is below minQuality, ascending.
 std::vector<label> badCells(const PolyMesh& mesh, const MeshAddressing& addr, double minQuality);
+std::vector<label> badCells(const FittingGeometry& geom, double minQuality);
 } // namespace pm

@@ -145,6 +145,14 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options)
 {
+    FittingGeometry geom(mesh, addr);
+    return captureFeatures(mesh, addr, surface, fixed, options, geom);
+}
+
+FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
+                                     const NearestSurface& surface, std::vector<char>& fixed,
+                                     const FeatureCaptureOptions& options, FittingGeometry& geom)
+{
     FeatureCaptureResult res;
     const TriSurface& s = surface.surface();
     const SurfaceFeatures sf = surfaceFeatures(s, options.featureAngle);
@@ -241,6 +249,12 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     so.nIterations = 2;
     so.qualityGuardAngle = 90.0;
     so.safe = options.safe;
+    // The smoothing makes room around the points that go onto the features.
+    so.nBandLayers = options.nBandLayers;
+    for (label p : addr.boundaryPoints)
+    {
+        if (isCorner[p] || isEdge[p]) so.bandSeeds.push_back(p);
+    }
     for (int step = 0; step < options.nSteps + 2; ++step)
     {
         const double frac = step < options.nSteps ? 1.0 / (options.nSteps - step) : 1.0;
@@ -251,8 +265,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                 trial[p] = mesh.points[p] + frac * (target[p] - mesh.points[p]);
             if (step >= options.nSteps - 1 && (isCorner[p] || isEdge[p])) trial[p] = target[p];
         }
-        moveSafely(mesh, addr, trial, options.safe);
-        smoothMesh(mesh, addr, captured, so, nullptr);
+        moveSafely(mesh, addr, trial, options.safe, geom);
+        smoothMesh(mesh, addr, captured, so, nullptr, geom);
     }
     for (label p : addr.boundaryPoints)
     {

@@ -11,6 +11,7 @@
 
 #include <vector>
 
+#include "fitting/CellGeometry.hpp"
 #include "fitting/MeshAddressing.hpp"
 #include "fitting/NearestSurface.hpp"
 #include "fitting/SafeMove.hpp"
@@ -22,6 +23,7 @@ struct FeatureCaptureOptions
     double featureAngle = 45.0;   // degrees between triangle normals
     double maxSnapDistance = 1.0; // times the local boundary edge length
     int nSteps = 3;               // partial moves onto the features, each followed by smoothing
+    int nBandLayers = 8;          // layers of cells around the captured points that are smoothed
     SafeMoveOptions safe;
 };
 
@@ -38,6 +40,10 @@ struct FeatureCaptureResult
 FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options = {});
+// The same with a geometry up to date with mesh.points, kept up to date.
+FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
+                                     const NearestSurface& surface, std::vector<char>& fixed,
+                                     const FeatureCaptureOptions& options, FittingGeometry& geom);
 
 // Surface regions separated by the feature edges (one label per triangle) and the
 // feature edges themselves as point pairs.

@@ -5,11 +5,13 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/Log.hpp"
+
 namespace pm
 {
 label smoothBoundaryStairs(PolyMesh& mesh, const MeshAddressing& addr,
                            const std::vector<char>& fixed, int nIterations, double relax,
-                           const SafeMoveOptions& safe)
+                           const SafeMoveOptions& safe, FittingGeometry& geom)
 {
     label nMoved = 0;
     std::vector<Point> trial;
@@ -29,7 +31,7 @@ label smoothBoundaryStairs(PolyMesh& mesh, const MeshAddressing& addr,
                               avg /= static_cast<double>(nb.size());
                               trial[p] = mesh.points[p] + relax * (avg - mesh.points[p]);
                           });
-        const SafeMoveResult r = moveSafely(mesh, addr, trial, safe);
+        const SafeMoveResult r = moveSafely(mesh, addr, trial, safe, geom);
         nMoved += r.nFull + r.nPartial;
     }
     return nMoved;
@@ -65,13 +67,28 @@ ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const MeshAddress
                       });
     ProjectionResult r;
     r.nBoundaryPoints = nB;
+    std::vector<double> relative(nB);
     for (label i = 0; i < nB; ++i)
     {
         const label p = addr.boundaryPoints[i];
         const double rel = dist[i] / std::max(size[p], VSMALL);
+        relative[i] = rel;
         r.maxDistance = std::max(r.maxDistance, dist[i]);
         r.maxRelativeDistance = std::max(r.maxRelativeDistance, rel);
-        if (rel > 1e-3) ++r.nOffSurface;
+        if (rel > 1e-3)
+        {
+            ++r.nOffSurface;
+            r.offSurfacePoints.push_back(p);
+        }
+        if (rel > fidelityTolerance) ++r.nAboveTolerance;
+    }
+    if (nB > 0)
+    {
+        // Nearest-rank percentile: the value below which 99 % of the points lie.
+        const std::size_t k =
+            std::min<std::size_t>(nB - 1, static_cast<std::size_t>(std::ceil(0.99 * nB)) - 1);
+        std::nth_element(relative.begin(), relative.begin() + k, relative.end());
+        r.p99RelativeDistance = relative[k];
     }
     return r;
 }
@@ -80,43 +97,161 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                                  const NearestSurface& surface, const std::vector<char>& fixed,
                                  const ProjectionOptions& options)
 {
+    FittingGeometry geom(mesh, addr);
+    return projectBoundary(mesh, addr, surface, fixed, options, geom);
+}
+
+namespace
+{
+// Interior points by their edge distance to the boundary, layer 1 .. nLayers, each
+// layer ascending; layerOf: 0 on the boundary, -1 beyond the last layer.
+void displacementLayers(const MeshAddressing& addr, label nPoints, int nLayers,
+                        std::vector<std::vector<label>>& layers, std::vector<int>& layerOf)
+{
+    layerOf.assign(nPoints, -1);
+    for (label p : addr.boundaryPoints) layerOf[p] = 0;
+    layers.clear();
+    const std::vector<label>* front = &addr.boundaryPoints;
+    for (int l = 1; l <= nLayers; ++l)
+    {
+        std::vector<label> next;
+        for (label p : *front)
+        {
+            for (label q : addr.pointPoints[p])
+            {
+                if (layerOf[q] >= 0) continue;
+                layerOf[q] = l;
+                next.push_back(q);
+            }
+        }
+        std::sort(next.begin(), next.end());
+        layers.push_back(std::move(next));
+        front = &layers.back();
+        if (front->empty()) break;
+    }
+}
+
+// trial - mesh.points on the boundary, carried into the layers: each point takes the
+// mean displacement of its neighbours one layer out, scaled so it fades linearly to
+// nothing one layer beyond the last.
+void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
+                       const std::vector<char>& fixed,
+                       const std::vector<std::vector<label>>& layers,
+                       const std::vector<int>& layerOf, std::vector<Point>& trial)
+{
+    const int nLayers = static_cast<int>(layers.size());
+    for (int l = 1; l <= nLayers; ++l)
+    {
+        const std::vector<label>& pts = layers[l - 1];
+        const double fade = double(nLayers + 1 - l) / double(nLayers + 2 - l);
+        tbb::parallel_for(std::size_t(0), pts.size(),
+                          [&](std::size_t i)
+                          {
+                              const label p = pts[i];
+                              if (!fixed.empty() && fixed[p]) return;
+                              Vector sum = Vector::Zero();
+                              int n = 0;
+                              for (label q : addr.pointPoints[p])
+                              {
+                                  if (layerOf[q] != l - 1) continue;
+                                  sum += trial[q] - mesh.points[q];
+                                  ++n;
+                              }
+                              if (n > 0) trial[p] = mesh.points[p] + (fade / n) * sum;
+                          });
+    }
+}
+} // namespace
+
+ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
+                                 const NearestSurface& surface, const std::vector<char>& fixed,
+                                 const ProjectionOptions& options, FittingGeometry& geom)
+{
+    std::vector<std::vector<label>> layers;
+    std::vector<int> layerOf;
+    if (options.nDisplacementLayers > 0)
+        displacementLayers(addr, mesh.nPoints(), options.nDisplacementLayers, layers, layerOf);
     if (options.stairIterations > 0)
     {
         smoothBoundaryStairs(mesh, addr, fixed, options.stairIterations, options.stairRelax,
-                             options.safe);
+                             options.safe, geom);
     }
     SmootherOptions so;
     so.nIterations = options.interiorIterationsPerStep;
     so.relax = options.interiorRelax;
     so.safe = options.safe;
+    so.nBandLayers = options.nBandLayers;
     so.qualityGuardAngle = 90.0; // during attraction only validity matters
     const label nB = static_cast<label>(addr.boundaryPoints.size());
     std::vector<Point> trial, stepStart;
+    // Boundary points that may move in this step: all in the first steps, then only
+    // those still off the surface, with the cells around them.
+    std::vector<char> moves(mesh.nPoints(), 1);
+    bool restricted = false;
+    double tMoves = 0.0, tSmooth = 0.0, tGuard = 0.0, tMeasure = 0.0;
+    Timer clock;
+    auto lap = [&clock](double& acc)
+    {
+        acc += clock.seconds();
+        clock.reset();
+    };
     const int nTotal = options.nSteps + options.extraSteps;
     for (int step = 0; step < nTotal; ++step)
     {
         // Fraction of the remaining distance covered in this step: 1/n, 1/(n-1), ... 1.
         const double frac = step < options.nSteps ? 1.0 / (options.nSteps - step) : 1.0;
+        clock.reset();
         if (options.guardEachStep) stepStart = mesh.points;
         trial = mesh.points;
         tbb::parallel_for(label(0), nB,
                           [&](label i)
                           {
                               const label p = addr.boundaryPoints[i];
-                              if (!fixed.empty() && fixed[p]) return;
+                              if ((!fixed.empty() && fixed[p]) || !moves[p]) return;
                               const NearestHit hit = surface.nearest(mesh.points[p]);
                               if (!hit.hit()) return;
                               trial[p] = mesh.points[p] + frac * (hit.point - mesh.points[p]);
                           });
-        moveSafely(mesh, addr, trial, options.safe);
-        if (so.nIterations > 0) smoothMesh(mesh, addr, fixed, so, nullptr);
-        if (options.guardEachStep) guardQuality(mesh, addr, stepStart, options.stepGuard);
+        if (!layers.empty()) carryDisplacement(mesh, addr, fixed, layers, layerOf, trial);
+        moveSafely(mesh, addr, trial, options.safe, geom);
+        lap(tMoves);
+        if (so.nIterations > 0) smoothMesh(mesh, addr, fixed, so, nullptr, geom);
+        lap(tSmooth);
+        if (options.guardEachStep) guardQuality(mesh, addr, stepStart, options.stepGuard, geom);
+        lap(tGuard);
         if (step >= options.nSteps - 1)
         {
             const ProjectionResult r = measureBoundaryDistance(mesh, addr, surface);
+            lap(tMeasure);
             if (r.nOffSurface == 0) break;
+            if (options.extraStepBandLayers > 0)
+            {
+                std::fill(moves.begin(), moves.end(), 0);
+                for (label p : r.offSurfacePoints) moves[p] = 1;
+                so.bandSeeds = r.offSurfacePoints;
+                so.nBandLayers = options.extraStepBandLayers;
+                restricted = true;
+            }
         }
     }
-    return measureBoundaryDistance(mesh, addr, surface);
+    // Only needed when the last steps smoothed around the held-back points alone.
+    if (restricted && options.finalRelaxSteps > 0 && so.nIterations > 0)
+    {
+        so.nBandLayers = options.nBandLayers;
+        so.bandSeeds.clear();
+        so.nIterations = options.finalRelaxSteps * options.interiorIterationsPerStep;
+        clock.reset();
+        if (options.guardEachStep) stepStart = mesh.points;
+        smoothMesh(mesh, addr, fixed, so, nullptr, geom);
+        lap(tSmooth);
+        if (options.guardEachStep) guardQuality(mesh, addr, stepStart, options.stepGuard, geom);
+        lap(tGuard);
+    }
+    ProjectionResult res = measureBoundaryDistance(mesh, addr, surface);
+    res.secondsMoves = tMoves;
+    res.secondsSmoothing = tSmooth;
+    res.secondsGuard = tGuard;
+    res.secondsMeasure = tMeasure;
+    return res;
 }
 } // namespace pm

@@ -4,6 +4,9 @@
 // followed by interior smoothing so the cells next to the boundary make room; moves
 // that would invert a decomposition tet are backed off locally (SafeMove), faces that
 // leave the quality bound are blended back (QualityGuard), and both retry in the next step.
+// Each step's boundary displacement is carried, fading, into the first interior layers.
+// The retries (extra steps) move only the points still off the surface and smooth only
+// the cells around them; a last whole-mesh relaxation follows them.
 #pragma once
 
 #include <vector>
@@ -21,9 +24,18 @@ struct ProjectionOptions
     int stairIterations = 5;
     double stairRelax = 0.5;
     int nSteps = 4;
-    int extraSteps = 6; // further full attempts for points that were held back
+    int extraSteps = 6;          // further attempts for points that were held back
+    int extraStepBandLayers = 4; // cells around held-back points smoothed in the extra steps
+    // Whole-mesh interior smoothing at the end, as many iterations as in this many steps,
+    // so the interior relaxes after the boundary came to rest.
+    int finalRelaxSteps = 2;
     int interiorIterationsPerStep = 3;
     double interiorRelax = 0.5;
+    int nBandLayers = 0; // > 0: only that many layers of cells along the boundary are smoothed
+    // The boundary displacement of each step is carried into this many layers of interior
+    // points (by edges), fading linearly, so the cells next to the boundary move with it
+    // instead of being squashed (0: boundary points only).
+    int nDisplacementLayers = 3;
     SafeMoveOptions safe;
     // After each step, faces that became worse than this bound move back towards their
     // positions before the step (the next step tries again from there).
@@ -36,17 +48,29 @@ struct ProjectionResult
     label nBoundaryPoints = 0;
     label nOffSurface = 0; // points farther than 1e-3 of their local size from the surface
     double maxDistance = 0.0;
-    double maxRelativeDistance = 0.0; // distance / local boundary edge length
+    double maxRelativeDistance = 0.0;    // distance / local boundary edge length
+    double p99RelativeDistance = 0.0;    // 99th percentile of distance / local size
+    label nAboveTolerance = 0;           // points farther than fidelityTolerance of their size
+    std::vector<label> offSurfacePoints; // the nOffSurface points, ascending
+    // Where projectBoundary spent its time (seconds).
+    double secondsMoves = 0.0, secondsSmoothing = 0.0, secondsGuard = 0.0, secondsMeasure = 0.0;
 };
 
+// The fidelity target: every boundary point within this fraction of its local size.
+inline constexpr double fidelityTolerance = 0.05;
+
 // Laplacian of the boundary points on the boundary edge graph (fixed points stay).
+// geom: up to date with mesh.points on entry, kept up to date.
 label smoothBoundaryStairs(PolyMesh& mesh, const MeshAddressing& addr,
                            const std::vector<char>& fixed, int nIterations, double relax,
-                           const SafeMoveOptions& safe);
+                           const SafeMoveOptions& safe, FittingGeometry& geom);
 
 ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                                  const NearestSurface& surface, const std::vector<char>& fixed,
                                  const ProjectionOptions& options);
+ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
+                                 const NearestSurface& surface, const std::vector<char>& fixed,
+                                 const ProjectionOptions& options, FittingGeometry& geom);
 
 // Mean length of the boundary edges at each boundary point (0 elsewhere).
 std::vector<double> boundaryPointSize(const PolyMesh& mesh, const MeshAddressing& addr);

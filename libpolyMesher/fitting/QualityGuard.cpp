@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 #include <tbb/parallel_for.h>
@@ -16,26 +17,9 @@ double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points,
     Point cf;
     Vector sf;
     faceCentreAndArea(points, mesh.face(f), cf, sf);
-    const Point& cp = cellCentres[mesh.owner[f]];
-    const Vector cpf = cf - cp;
-    Vector sv;
-    double fd;
-    if (f < mesh.nInternalFaces())
-    {
-        const Vector d = cellCentres[mesh.neighbour[f]] - cp;
-        sv = cpf - (sf.dot(cpf) / (sf.dot(d) + ROOTVSMALL)) * d;
-        fd = 0.2 * d.norm() + ROOTVSMALL;
-    }
-    else
-    {
-        const Vector nHat = sf / (sf.norm() + VSMALL);
-        const Vector d = nHat * nHat.dot(cpf);
-        sv = cpf - d;
-        fd = 0.4 * d.norm() + ROOTVSMALL;
-    }
-    const Vector svHat = sv / (sv.norm() + VSMALL);
-    for (label v : mesh.face(f)) fd = std::max(fd, std::abs(svHat.dot(points[v] - cf)));
-    return sv.norm() / fd;
+    const bool internal = f < mesh.nInternalFaces();
+    return faceSkewness(mesh, points, f, cf, sf, cellCentres[mesh.owner[f]],
+                        internal ? &cellCentres[mesh.neighbour[f]] : nullptr);
 }
 
 namespace
@@ -48,27 +32,34 @@ struct FaceFigures
     bool cellsInverted = false; // a decomposition tet of a cell of the face is not positive
 };
 
-FaceFigures faceFigures(const PolyMesh& mesh, const std::vector<Point>& points,
-                        const std::vector<Point>& centres, const std::vector<char>& inverted,
-                        label f)
+// Figures of face f from its centre and area and its cells' shapes (nei null on the
+// boundary).
+FaceFigures faceFigures(const PolyMesh& mesh, const std::vector<Point>& points, label f,
+                        const Point& cf, const Vector& sf, const CellShape& own,
+                        const CellShape* nei)
 {
     FaceFigures r;
-    r.cellsInverted =
-        inverted[mesh.owner[f]] || (f < mesh.nInternalFaces() && inverted[mesh.neighbour[f]]);
-    Point cf;
-    Vector sf;
-    faceCentreAndArea(points, mesh.face(f), cf, sf);
-    const Point& co = centres[mesh.owner[f]];
+    r.cellsInverted = own.minTetVolume <= 0.0 || (nei && nei->minTetVolume <= 0.0);
+    const Point& co = own.centre;
     r.pyramidsOk = sf.dot(cf - co) > 0.0;
-    if (f < mesh.nInternalFaces())
+    if (nei)
     {
-        const Point& cn = centres[mesh.neighbour[f]];
+        const Point& cn = nei->centre;
         const Vector d = cn - co;
         r.cosNonOrtho = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
         r.pyramidsOk = r.pyramidsOk && sf.dot(cn - cf) > 0.0;
     }
-    r.skewness = faceSkewness(mesh, points, centres, f);
+    r.skewness = faceSkewness(mesh, points, f, cf, sf, co, nei ? &nei->centre : nullptr);
     return r;
+}
+
+FaceFigures faceFigures(const PolyMesh& mesh, const std::vector<Point>& points,
+                        const FittingGeometry& geom, label f)
+{
+    const bool internal = f < mesh.nInternalFaces();
+    return faceFigures(mesh, points, f, geom.faceCentres[f], geom.faceAreas[f],
+                       geom.cells[mesh.owner[f]],
+                       internal ? &geom.cells[mesh.neighbour[f]] : nullptr);
 }
 
 // A face fails if it is worse than the bound and than it was in the reference mesh.
@@ -85,35 +76,78 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
                                 const std::vector<Point>& reference,
                                 const QualityGuardOptions& options)
 {
+    FittingGeometry geom(mesh, addr);
+    return guardQuality(mesh, addr, reference, options, geom);
+}
+
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
+                                const std::vector<Point>& reference,
+                                const QualityGuardOptions& options, FittingGeometry& geom)
+{
     QualityGuardResult res;
     const label nP = mesh.nPoints();
     const label nC = mesh.nCells();
     const label nF = mesh.nFaces();
     const double cosBound = std::cos(options.maxNonOrtho * pi / 180.0);
 
-    std::vector<Point> refCentres(nC), centres(nC);
-    std::vector<char> refInverted(nC), inverted(nC);
-    tbb::parallel_for(label(0), nC,
-                      [&](label c)
-                      {
-                          const CellShape r = cellShape(mesh, addr, reference, c);
-                          const CellShape s = cellShape(mesh, addr, mesh.points, c);
-                          refCentres[c] = r.centre;
-                          refInverted[c] = r.minTetVolume <= 0.0;
-                          centres[c] = s.centre;
-                          inverted[c] = s.minTetVolume <= 0.0;
-                      });
+    // Only the faces of cells with a point away from its reference position can differ
+    // from the reference (and so fail); every other face is its reference shape, and
+    // stays so while points are blended back.
+    std::vector<char> candidateCell(nC, 0), candidateFace(nF, 0);
+    for (label p = 0; p < nP; ++p)
+    {
+        if (mesh.points[p] == reference[p]) continue;
+        for (label c : addr.pointCells[p]) candidateCell[c] = 1;
+    }
+    std::vector<label> cCells, cFaces;
+    for (label c = 0; c < nC; ++c)
+    {
+        if (!candidateCell[c]) continue;
+        cCells.push_back(c);
+        for (label f : addr.cellFaces[c]) candidateFace[f] = 1;
+    }
+    for (label f = 0; f < nF; ++f)
+    {
+        if (candidateFace[f]) cFaces.push_back(f);
+    }
     std::vector<FaceFigures> refFig(nF);
     std::vector<char> bad(nF, 0);
-    tbb::parallel_for(label(0), nF,
-                      [&](label f)
-                      {
-                          refFig[f] = faceFigures(mesh, reference, refCentres, refInverted, f);
-                          bad[f] = failsBound(faceFigures(mesh, mesh.points, centres, inverted, f),
-                                              refFig[f], cosBound, options.maxSkewness);
-                      });
+    {
+        // Reference geometry of the candidate faces and cells; other cells are the same
+        // in both.
+        std::vector<Point> refCentre(nF);
+        std::vector<Vector> refArea(nF);
+        std::vector<CellShape> refCell(nC);
+        tbb::parallel_for(std::size_t(0), cFaces.size(),
+                          [&](std::size_t i)
+                          {
+                              const label f = cFaces[i];
+                              faceCentreAndArea(reference, mesh.face(f), refCentre[f], refArea[f]);
+                          });
+        tbb::parallel_for(std::size_t(0), cCells.size(),
+                          [&](std::size_t i)
+                          {
+                              const label c = cCells[i];
+                              refCell[c] =
+                                  cellShapeFromFaces(mesh, addr, reference, refCentre, refArea, c);
+                          });
+        auto refShape = [&](label c) -> const CellShape&
+        { return candidateCell[c] ? refCell[c] : geom.cells[c]; };
+        tbb::parallel_for(std::size_t(0), cFaces.size(),
+                          [&](std::size_t i)
+                          {
+                              const label f = cFaces[i];
+                              const bool internal = f < mesh.nInternalFaces();
+                              refFig[f] =
+                                  faceFigures(mesh, reference, f, refCentre[f], refArea[f],
+                                              refShape(mesh.owner[f]),
+                                              internal ? &refShape(mesh.neighbour[f]) : nullptr);
+                              bad[f] = failsBound(faceFigures(mesh, mesh.points, geom, f),
+                                                  refFig[f], cosBound, options.maxSkewness);
+                          });
+    }
     std::vector<label> badFaces;
-    for (label f = 0; f < nF; ++f)
+    for (label f : cFaces)
     {
         if (bad[f]) badFaces.push_back(f);
     }
@@ -123,7 +157,7 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     const std::vector<Point> fitted = mesh.points;
     std::vector<double> alpha(nP, 1.0); // 1: fitted position, 0: reference position
     std::vector<char> pointMark(nP, 0), cellMark(nC, 0), faceMark(nF, 0);
-    std::vector<label> changed, dirtyCells, checkFaces;
+    std::vector<label> changed, dirtyCells, checkFaces, nextBad;
     for (int round = 0; round < options.maxRounds && !badFaces.empty(); ++round)
     {
         res.nRounds = round + 1;
@@ -181,25 +215,23 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
             }
         }
         std::sort(checkFaces.begin(), checkFaces.end());
-        tbb::parallel_for(std::size_t(0), dirtyCells.size(),
-                          [&](std::size_t i)
-                          {
-                              const label c = dirtyCells[i];
-                              const CellShape s = cellShape(mesh, addr, mesh.points, c);
-                              centres[c] = s.centre;
-                              inverted[c] = s.minTetVolume <= 0.0;
-                          });
+        geom.update(mesh, addr, changed);
         tbb::parallel_for(std::size_t(0), checkFaces.size(),
                           [&](std::size_t i)
                           {
                               const label f = checkFaces[i];
-                              bad[f] =
-                                  failsBound(faceFigures(mesh, mesh.points, centres, inverted, f),
-                                             refFig[f], cosBound, options.maxSkewness);
+                              bad[f] = candidateFace[f] &&
+                                       failsBound(faceFigures(mesh, mesh.points, geom, f),
+                                                  refFig[f], cosBound, options.maxSkewness);
                           });
         for (label f : checkFaces) faceMark[f] = 0;
+        // Faces not checked keep their state: the failing ones are the old failing ones
+        // and the checked ones that fail now.
+        nextBad.clear();
+        std::set_union(badFaces.begin(), badFaces.end(), checkFaces.begin(), checkFaces.end(),
+                       std::back_inserter(nextBad));
         badFaces.clear();
-        for (label f = 0; f < nF; ++f)
+        for (label f : nextBad)
         {
             if (bad[f]) badFaces.push_back(f);
         }

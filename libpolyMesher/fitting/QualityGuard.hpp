@@ -1,15 +1,17 @@
 // QualityGuard: the last word of the fitting on mesh quality. Every face whose
 // skewness, non-orthogonality or face pyramids (OpenFOAM's checkMesh definitions) are
 // worse than the bound and than in the reference mesh (the template before fitting),
-// or one of whose cells got an inverted decomposition tet, has the points of its two cells blended back towards their reference positions,
-// step by step, until it passes. Boundary points blended back give up the surface
-// constraint; they are counted and the log says where. Deterministic: the result does
-// not depend on the thread count.
+// or one of whose cells got an inverted decomposition tet, has the points of its two cells blended
+// back towards their reference positions, step by step, until it passes. Boundary points blended
+// back give up the surface constraint; they are counted and the log says where. Deterministic: the
+// result does not depend on the thread count. Only the faces of cells with a point away from
+// its reference position are examined (the others are their reference shape).
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "fitting/CellGeometry.hpp"
 #include "fitting/MeshAddressing.hpp"
 
 namespace pm
@@ -39,4 +41,8 @@ double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points,
 QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
                                 const std::vector<Point>& reference,
                                 const QualityGuardOptions& options = {});
+// The same with a geometry up to date with mesh.points, kept up to date.
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
+                                const std::vector<Point>& reference,
+                                const QualityGuardOptions& options, FittingGeometry& geom);
 } // namespace pm

@@ -4,12 +4,17 @@
 
 #include <tbb/parallel_for.h>
 
-#include "fitting/CellGeometry.hpp"
-
 namespace pm
 {
 SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
                           const SafeMoveOptions& options)
+{
+    FittingGeometry geom(mesh, addr);
+    return moveSafely(mesh, addr, trial, options, geom);
+}
+
+SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
+                          const SafeMoveOptions& options, FittingGeometry& geom)
 {
     const label nP = mesh.nPoints();
     const label nC = mesh.nCells();
@@ -22,47 +27,42 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
     res.nRequested = static_cast<label>(moved.size());
     if (moved.empty()) return res;
 
+    // Every cell touching a moved point, with the quality it may not fall below.
+    std::vector<double> limit(nC, -GREAT);
     std::vector<char> cellFlag(nC, 0);
-    std::vector<label> affected;
     for (label p : moved)
     {
-        for (label c : addr.pointCells[p])
-        {
-            if (!cellFlag[c])
-            {
-                cellFlag[c] = 1;
-                affected.push_back(c);
-            }
-        }
+        for (label c : addr.pointCells[p]) cellFlag[c] = 1;
     }
-    std::sort(affected.begin(), affected.end());
-    const label nA = static_cast<label>(affected.size());
-    std::vector<double> limit(nA);
-    tbb::parallel_for(label(0), nA,
-                      [&](label i)
+    std::vector<label> affected;
+    for (label c = 0; c < nC; ++c)
+    {
+        if (cellFlag[c]) affected.push_back(c);
+    }
+    tbb::parallel_for(std::size_t(0), affected.size(),
+                      [&](std::size_t i)
                       {
-                          const double q =
-                              cellShape(mesh, addr, mesh.points, affected[i]).tetQuality;
-                          limit[i] = std::min(options.minTetQuality, q);
+                          const label c = affected[i];
+                          limit[c] = std::min(options.minTetQuality, geom.cells[c].tetQuality);
                       });
-    // Local index of affected cells, to find their limits.
-    std::vector<label> affectedIndex(nC, noLabel);
-    for (label i = 0; i < nA; ++i) affectedIndex[affected[i]] = i;
 
     std::vector<Point> oldPos(moved.size());
     std::vector<double> scale(nP, 0.0);
+    std::vector<label> movedIndex(nP, noLabel);
     for (std::size_t i = 0; i < moved.size(); ++i)
     {
-        oldPos[i] = mesh.points[moved[i]];
-        scale[moved[i]] = 1.0;
-        mesh.points[moved[i]] = trial[moved[i]];
+        const label p = moved[i];
+        oldPos[i] = mesh.points[p];
+        scale[p] = 1.0;
+        movedIndex[p] = static_cast<label>(i);
+        mesh.points[p] = trial[p];
     }
-    std::vector<label> movedIndex(nP, noLabel);
-    for (std::size_t i = 0; i < moved.size(); ++i) movedIndex[moved[i]] = static_cast<label>(i);
+    geom.update(mesh, addr, moved);
 
-    std::vector<label> toCheck = affected;
+    std::vector<label> toCheck = std::move(affected);
     std::vector<char> bad;
     std::vector<char> changed(nP, 0);
+    std::vector<label> changedPoints;
     for (int round = 0;; ++round)
     {
         const label nCheck = static_cast<label>(toCheck.size());
@@ -71,10 +71,9 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
                           [&](label i)
                           {
                               const label c = toCheck[i];
-                              bad[i] = cellShape(mesh, addr, mesh.points, c).tetQuality <
-                                       limit[affectedIndex[c]];
+                              bad[i] = geom.cells[c].tetQuality < limit[c];
                           });
-        std::vector<label> changedPoints;
+        changedPoints.clear();
         for (label i = 0; i < nCheck; ++i)
         {
             if (!bad[i]) continue;
@@ -99,6 +98,7 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
             const label i = movedIndex[v];
             mesh.points[v] = oldPos[i] + scale[v] * (trial[v] - oldPos[i]);
         }
+        geom.update(mesh, addr, changedPoints);
         toCheck.clear();
         for (label v : changedPoints)
         {
@@ -114,6 +114,7 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
         for (label c : toCheck) cellFlag[c] = 1;
         std::sort(toCheck.begin(), toCheck.end());
     }
+    changedPoints.clear();
     for (label p : moved)
     {
         if (scale[p] == 1.0)
@@ -123,10 +124,15 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
         else
         {
             ++res.nReverted;
-            mesh.points[p] = oldPos[movedIndex[p]];
+            if (mesh.points[p] != oldPos[movedIndex[p]])
+            {
+                mesh.points[p] = oldPos[movedIndex[p]];
+                changedPoints.push_back(p);
+            }
         }
         trial[p] = mesh.points[p];
     }
+    geom.update(mesh, addr, changedPoints);
     return res;
 }
 } // namespace pm

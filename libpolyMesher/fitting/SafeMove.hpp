@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "fitting/CellGeometry.hpp"
 #include "fitting/MeshAddressing.hpp"
 
 namespace pm
@@ -31,4 +32,7 @@ struct SafeMoveResult
 // positions and trial is overwritten with them.
 SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
                           const SafeMoveOptions& options = {});
+// The same with a geometry up to date with mesh.points, kept up to date.
+SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
+                          const SafeMoveOptions& options, FittingGeometry& geom);
 } // namespace pm

@@ -11,55 +11,160 @@ namespace pm
 {
 namespace
 {
-// cos(non-orthogonality) of every internal face (1 for boundary faces).
-void faceCosines(const PolyMesh& mesh, const std::vector<Point>& centres,
-                 std::vector<double>& cosines)
+// Worst cos(non-orthogonality) over the faces of each of cells (boundary faces count
+// as 1); faces: the internal faces of those cells, whose cosines go to faceCos first.
+void cellWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+                      const std::vector<label>& cells, const std::vector<label>& faces,
+                      std::vector<double>& faceCos, std::vector<double>& worst)
 {
-    const label nF = mesh.nFaces();
     const label nI = mesh.nInternalFaces();
-    cosines.assign(nF, 1.0);
-    tbb::parallel_for(label(0), nI,
-                      [&](label f)
+    faceCos.resize(nI);
+    worst.resize(mesh.nCells());
+    tbb::parallel_for(std::size_t(0), faces.size(),
+                      [&](std::size_t i)
                       {
-                          Point cf;
-                          Vector sf;
-                          faceCentreAndArea(mesh.points, mesh.face(f), cf, sf);
-                          const Vector d = centres[mesh.neighbour[f]] - centres[mesh.owner[f]];
-                          cosines[f] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+                          const label f = faces[i];
+                          const Vector& sf = geom.faceAreas[f];
+                          const Vector d = geom.cells[mesh.neighbour[f]].centre -
+                                           geom.cells[mesh.owner[f]].centre;
+                          faceCos[f] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+                      });
+    tbb::parallel_for(std::size_t(0), cells.size(),
+                      [&](std::size_t i)
+                      {
+                          const label c = cells[i];
+                          double w = 1.0;
+                          for (label f : addr.cellFaces[c])
+                          {
+                              if (f < nI) w = std::min(w, faceCos[f]);
+                          }
+                          worst[c] = w;
                       });
 }
 
-double worstAroundPoint(const MeshAddressing& addr, const std::vector<double>& cosines, label p)
+double worstAroundPoint(const MeshAddressing& addr, const std::vector<double>& cellWorst, label p)
 {
     double w = 1.0;
-    for (label c : addr.pointCells[p])
-    {
-        for (label f : addr.cellFaces[c]) w = std::min(w, cosines[f]);
-    }
+    for (label c : addr.pointCells[p]) w = std::min(w, cellWorst[c]);
     return w;
 }
 } // namespace
+
+std::vector<label> bandPoints(const PolyMesh& mesh, const MeshAddressing& addr,
+                              const std::vector<label>& seeds, int nLayers)
+{
+    std::vector<char> pointIn(mesh.nPoints(), 0), cellIn(mesh.nCells(), 0);
+    std::vector<label> front = seeds, next;
+    for (label p : front) pointIn[p] = 1;
+    for (int layer = 0; layer < nLayers && !front.empty(); ++layer)
+    {
+        next.clear();
+        for (label p : front)
+        {
+            for (label c : addr.pointCells[p])
+            {
+                if (cellIn[c]) continue;
+                cellIn[c] = 1;
+                for (label f : addr.cellFaces[c])
+                {
+                    for (label v : mesh.face(f))
+                    {
+                        if (pointIn[v]) continue;
+                        pointIn[v] = 1;
+                        next.push_back(v);
+                    }
+                }
+            }
+        }
+        front.swap(next);
+    }
+    std::vector<label> out;
+    for (label p = 0; p < mesh.nPoints(); ++p)
+    {
+        if (pointIn[p]) out.push_back(p);
+    }
+    return out;
+}
 
 SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                           const std::vector<char>& fixed, const SmootherOptions& options,
                           const NearestSurface* surface)
 {
+    FittingGeometry geom(mesh, addr);
+    return smoothMesh(mesh, addr, fixed, options, surface, geom);
+}
+
+SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
+                          const std::vector<char>& fixed, const SmootherOptions& options,
+                          const NearestSurface* surface, FittingGeometry& geom)
+{
     SmootherResult res;
     const label nP = mesh.nPoints();
     const bool doBoundary = options.smoothBoundary && surface != nullptr;
     const double guardCos = std::cos(options.qualityGuardAngle * pi / 180.0);
-    std::vector<Point> centres;
-    std::vector<double> cosBefore, cosAfter;
-    std::vector<Point> trial;
+    std::vector<double> worstBefore, worstAfter;
+    std::vector<Point> trial, before;
+    std::vector<char> undo(nP, 0);
+    // Points whose move the quality guard undid: their next proposal would mostly be
+    // undone again, so they wait for the next call.
+    std::vector<char> frozen(nP, 0);
+    // The points that may move and the cells around them, ascending.
+    std::vector<label> active, activeCells;
+    if (options.nBandLayers > 0)
+    {
+        active = bandPoints(mesh, addr,
+                            options.bandSeeds.empty() ? addr.boundaryPoints : options.bandSeeds,
+                            options.nBandLayers);
+        std::vector<char> cellIn(mesh.nCells(), 0);
+        for (label p : active)
+        {
+            for (label c : addr.pointCells[p]) cellIn[c] = 1;
+        }
+        for (label c = 0; c < mesh.nCells(); ++c)
+        {
+            if (cellIn[c]) activeCells.push_back(c);
+        }
+    }
+    else
+    {
+        active.resize(nP);
+        for (label p = 0; p < nP; ++p) active[p] = p;
+        activeCells.resize(mesh.nCells());
+        for (label c = 0; c < mesh.nCells(); ++c) activeCells[c] = c;
+    }
+    std::vector<label> activeFaces;
+    if (static_cast<label>(activeCells.size()) == mesh.nCells())
+    {
+        activeFaces.resize(mesh.nInternalFaces());
+        for (label f = 0; f < mesh.nInternalFaces(); ++f) activeFaces[f] = f;
+    }
+    else
+    {
+        std::vector<char> faceIn(mesh.nInternalFaces(), 0);
+        for (label c : activeCells)
+        {
+            for (label f : addr.cellFaces[c])
+            {
+                if (f < mesh.nInternalFaces()) faceIn[f] = 1;
+            }
+        }
+        for (label f = 0; f < mesh.nInternalFaces(); ++f)
+        {
+            if (faceIn[f]) activeFaces.push_back(f);
+        }
+    }
+    std::vector<double> faceCos;
+    const double minMove3 = options.minMove * options.minMove * options.minMove;
+    const std::size_t nActive = active.size();
     for (int it = 0; it < options.nIterations; ++it)
     {
-        cellCentres(mesh, addr, mesh.points, centres);
-        faceCosines(mesh, centres, cosBefore);
+        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceCos, worstBefore);
         trial = mesh.points;
-        tbb::parallel_for(label(0), nP,
-                          [&](label p)
+        tbb::parallel_for(std::size_t(0), nActive,
+                          [&](std::size_t i)
                           {
-                              if (!fixed.empty() && fixed[p]) return;
+                              const label p = active[i];
+                              if ((!fixed.empty() && fixed[p]) || frozen[p]) return;
                               if (addr.isBoundaryPoint[p])
                               {
                                   if (!doBoundary) return;
@@ -77,40 +182,53 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               const auto cells = addr.pointCells[p];
                               if (cells.empty()) return;
                               Point avg = Point::Zero();
-                              for (label c : cells) avg += centres[c];
+                              double volume = 0.0;
+                              for (label c : cells)
+                              {
+                                  avg += geom.cells[c].centre;
+                                  volume += std::abs(geom.cells[c].volume);
+                              }
                               avg /= static_cast<double>(cells.size());
-                              trial[p] = mesh.points[p] + options.relax * (avg - mesh.points[p]);
+                              const Vector step = options.relax * (avg - mesh.points[p]);
+                              // |step| < minMove h with h^3 the mean cell volume, cubed.
+                              const double s2 = step.squaredNorm();
+                              const double m3h3 = minMove3 * volume / cells.size();
+                              if (s2 * s2 * s2 < m3h3 * m3h3) return;
+                              trial[p] = mesh.points[p] + step;
                           });
-        const std::vector<Point> before = mesh.points;
-        SafeMoveResult mv = moveSafely(mesh, addr, trial, options.safe);
+        before = mesh.points;
+        SafeMoveResult mv = moveSafely(mesh, addr, trial, options.safe, geom);
         res.nRejected += mv.nReverted;
 
         // Quality guard: undo moves that made the worst face around a point worse
         // than both its old worst and the guard angle.
-        cellCentres(mesh, addr, mesh.points, centres);
-        faceCosines(mesh, centres, cosAfter);
-        std::vector<char> undo(nP, 0);
-        tbb::parallel_for(label(0), nP,
-                          [&](label p)
+        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceCos, worstAfter);
+        tbb::parallel_for(std::size_t(0), nActive,
+                          [&](std::size_t i)
                           {
-                              if (mesh.points[p] == before[p]) return;
-                              const double wb = worstAroundPoint(addr, cosBefore, p);
-                              const double wa = worstAroundPoint(addr, cosAfter, p);
+                              const label p = active[i];
+                              if (mesh.points[p] == before[p])
+                              {
+                                  undo[p] = 0;
+                                  return;
+                              }
+                              const double wb = worstAroundPoint(addr, worstBefore, p);
+                              const double wa = worstAroundPoint(addr, worstAfter, p);
                               undo[p] = wa < wb - 1e-12 && wa < guardCos;
                           });
-        trial = mesh.points;
         label nUndo = 0;
-        for (label p = 0; p < nP; ++p)
+        for (label p : active)
         {
             if (undo[p])
             {
                 trial[p] = before[p];
+                frozen[p] = options.freezeUndone;
                 ++nUndo;
             }
         }
-        if (nUndo > 0) moveSafely(mesh, addr, trial, options.safe);
+        if (nUndo > 0) moveSafely(mesh, addr, trial, options.safe, geom);
         label nMoved = 0;
-        for (label p = 0; p < nP; ++p) nMoved += mesh.points[p] != before[p];
+        for (label p : active) nMoved += mesh.points[p] != before[p];
         res.nMoved += nMoved;
         res.nRejected += nUndo;
         if (nMoved == 0) break;

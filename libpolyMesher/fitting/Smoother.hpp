@@ -4,6 +4,9 @@
 // tets invert. Interior points move towards the mean of their cells' centres, which
 // for polyhedral duals lowers non-orthogonality; boundary points (optional) move
 // towards the mean of their boundary neighbours and are projected back to the surface.
+// Cost: one pass over the faces and cells a move touches per iteration (FittingGeometry);
+// converged points (step below minMove) and points whose move the quality guard undid
+// (freezeUndone) stop moving, and the work can be limited to a band of cells.
 #pragma once
 
 #include <vector>
@@ -23,7 +26,22 @@ struct SmootherOptions
     // does not grow beyond max(that before, qualityGuardAngle) degrees.
     double qualityGuardAngle = 30.0;
     SafeMoveOptions safe;
+    // Interior points whose step is shorter than this fraction of their local cell size
+    // (cube root of the mean volume of their cells) stay: where the mesh has converged
+    // the iterations then cost nothing.
+    double minMove = 1e-3;
+    // > 0: only the points of the first nBandLayers layers of cells along the boundary
+    // move (the fitting disturbs the template there only); 0: every point.
+    int nBandLayers = 0;
+    std::vector<label> bandSeeds; // the band grows from these points (empty: the boundary)
+    // A point whose move the quality guard undid stays for the remaining iterations.
+    bool freezeUndone = true;
 };
+
+// Points of the cells within nLayers layers of the seed points (layer 1: the cells
+// touching a seed), with the seeds, ascending.
+std::vector<label> bandPoints(const PolyMesh& mesh, const MeshAddressing& addr,
+                              const std::vector<label>& seeds, int nLayers);
 
 struct SmootherResult
 {
@@ -35,4 +53,8 @@ struct SmootherResult
 SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                           const std::vector<char>& fixed, const SmootherOptions& options,
                           const NearestSurface* surface = nullptr);
+// The same with a geometry up to date with mesh.points, kept up to date.
+SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
+                          const std::vector<char>& fixed, const SmootherOptions& options,
+                          const NearestSurface* surface, FittingGeometry& geom);
 } // namespace pm

@@ -197,12 +197,35 @@ double sweep(PolyMesh& mesh, const MeshAddressing& addr,
 UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::vector<char>& fixed,
                          const UntanglerOptions& options)
 {
+    FittingGeometry geom(mesh, addr);
+    return untangle(mesh, addr, fixed, options, geom);
+}
+
+UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::vector<char>& fixed,
+                         const UntanglerOptions& options, FittingGeometry& geom)
+{
     UntanglerResult res;
     const label nP = mesh.nPoints();
-    std::vector<label> bad = badCells(mesh, addr, options.targetTetQuality);
+    std::vector<label> bad = badCells(geom, options.targetTetQuality);
     res.nBadBefore = static_cast<label>(bad.size());
     if (bad.empty()) return res;
     const std::vector<Point> start = mesh.points;
+    // Positions geom was computed for; the sweeps move points directly.
+    std::vector<Point> synced = mesh.points;
+    std::vector<label> movedSinceSync;
+    auto syncGeometry = [&]()
+    {
+        movedSinceSync.clear();
+        for (label p = 0; p < nP; ++p)
+        {
+            if (mesh.points[p] != synced[p])
+            {
+                movedSinceSync.push_back(p);
+                synced[p] = mesh.points[p];
+            }
+        }
+        geom.update(mesh, addr, movedSinceSync);
+    };
 
     std::vector<char> movable(nP, 0);
     for (label p = 0; p < nP; ++p)
@@ -258,7 +281,8 @@ UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::
             }
             if (!anyBad || maxMove < 1e-3 || (!anyInverted && maxMove < 2e-2)) break;
         }
-        bad = badCells(mesh, addr, options.targetTetQuality);
+        syncGeometry();
+        bad = badCells(geom, options.targetTetQuality);
     }
     res.nBadAfter = static_cast<label>(bad.size());
     for (label c : bad)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fitting/CellGeometry.hpp"
 #include "fitting/MeshAddressing.hpp"
 
 namespace pm
@@ -35,4 +36,7 @@ struct UntanglerResult
 // fixed: per point, non-zero for points that never move (may be empty).
 UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::vector<char>& fixed,
                          const UntanglerOptions& options = {});
+// The same with a geometry up to date with mesh.points, kept up to date.
+UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::vector<char>& fixed,
+                         const UntanglerOptions& options, FittingGeometry& geom);
 } // namespace pm
