@@ -9,6 +9,7 @@ add_subdirectory(template)
 add_subdirectory(dual)
 add_subdirectory(morph)
 add_subdirectory(fitting)
+add_subdirectory(layers)
 add_subdirectory(workflow)
 
 if(POLYMESHER_FUZZ)

@@ -3,7 +3,7 @@
 # tests/fuzz/fuzz_<name>.cpp: libFuzzer targets (POLYMESHER_FUZZ=ON, clang).
 include(GoogleTest)
 
-set(PM_TEST_MODULES core geometry mesh quality surface octree template dual morph fitting workflow)
+set(PM_TEST_MODULES core geometry mesh quality surface octree template dual morph fitting layers workflow)
 set(PM_SOURCE_DIR ${PROJECT_SOURCE_DIR})
 set(PM_SHARED_DIR ${PROJECT_SOURCE_DIR}/../shared)
 

@@ -8,6 +8,7 @@
 #include "dual/PolyDual.hpp"
 #include "fitting/BoundaryFitter.hpp"
 #include "fitting/PatchAssignment.hpp"
+#include "layers/BoundaryLayers.hpp"
 #include "morph/TemplateMorph.hpp"
 #include "octree/Octree.hpp"
 #include "octree/OctreeSettings.hpp"
@@ -74,10 +75,12 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     const std::string stopAfter = stopAfterStage(meshDict);
     const int lastStage = stageIndex(stopAfter);
     const OctreeSettings settings = readOctreeSettings(meshDict, caseDir);
-    if (meshDict.found("boundaryLayers") && lastStage >= stageIndex("boundaryLayerGeneration"))
+    const Dictionary* layerDict = meshDict.findDict("boundaryLayers");
+    if (meshDict.found("boundaryLayers") && !layerDict)
     {
-        warning("meshDict: boundaryLayers is not implemented yet: no prism layers are made");
+        fatal("meshDict: boundaryLayers must be a dictionary");
     }
+    if (layerDict) readBoundaryLayerSettings(*layerDict, {}); // checks the values now
 
     Timer timer;
     stageHeader("Surface");
@@ -177,6 +180,46 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         verdict = std::move(fitted);
         stageFooter(timer);
         done = stopAfter.empty() ? "meshOptimisation" : stopAfter;
+
+        const bool fittedOk = !(summary && summary->fittingRejected);
+        if (layerDict && lastStage >= stageIndex("boundaryLayerGeneration") && fittedOk)
+        {
+            stageHeader("Boundary layers");
+            timer.reset();
+            const BoundaryLayerSettings layerSettings =
+                readBoundaryLayerSettings(*layerDict, mesh.patches);
+            if (layerSettings.any())
+            {
+                BoundaryLayerStats layerStats;
+                PolyMesh layeredMesh = insertBoundaryLayers(mesh, layerSettings, &layerStats);
+                printBoundaryLayerStats(layerStats, info());
+                if (layerStats.inserted)
+                {
+                    MeshVerdict layered = meshVerdict(layeredMesh);
+                    if (layered.ok())
+                    {
+                        mesh = std::move(layeredMesh);
+                        verdict = std::move(layered);
+                    }
+                    else
+                    {
+                        std::string failed;
+                        for (const auto& c : layered.failedChecks) failed += " " + c;
+                        warning("the mesh with boundary layers fails checkMesh (" +
+                                failed.substr(1) + "): written without layers");
+                    }
+                }
+                else
+                {
+                    warning("boundary layers not inserted: " + layerStats.reason);
+                }
+            }
+            else
+            {
+                info() << "    no patch asks for layers (nLayers 0)\n";
+            }
+            stageFooter(timer);
+        }
     }
 
     if (!verdict) verdict = meshVerdict(mesh);

@@ -20,9 +20,10 @@ namespace pm
 //   surfaceProjection        stair smoothing and projection onto the surface
 //   patchAssignment          patches from the surface, renameBoundary
 //   edgeExtraction           feature edge and corner capture
-//   boundaryLayerGeneration  (prism sheets: not yet; warned when asked for)
-//   meshOptimisation         smoothing and untangling
-//   boundaryLayerRefinement  (not yet)
+//   boundaryLayerGeneration  prism layers (meshDict boundaryLayers), inserted after
+//                            fitting; kept only if the layered mesh passes checkMesh
+//   meshOptimisation         smoothing and untangling (run before the layers)
+//   boundaryLayerRefinement  part of boundaryLayerGeneration (made with nLayers at once)
 const std::vector<std::string>& workflowStageNames();
 
 struct WorkflowSummary

@@ -1,0 +1,567 @@
+#include "layers/BoundaryLayers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <regex>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "core/Error.hpp"
+#include "core/Log.hpp"
+#include "quality/MeshGeometry.hpp"
+
+namespace pm
+{
+namespace
+{
+void readPatchSettings(const Dictionary& d, PatchLayerSettings& s)
+{
+    auto where = [&](const char* key)
+    {
+        const Entry* e = d.find(key);
+        return e ? e->file() + ":" + std::to_string(e->line()) : std::string("boundaryLayers");
+    };
+    if (d.found("nLayers")) s.nLayers = d.get<label>("nLayers");
+    if (d.found("thicknessRatio")) s.thicknessRatio = d.get<double>("thicknessRatio");
+    if (d.found("maxFirstLayerThickness"))
+    {
+        s.maxFirstLayerThickness = d.get<double>("maxFirstLayerThickness");
+    }
+    if (s.nLayers < 0)
+    {
+        fatal(where("nLayers") + ": boundaryLayers nLayers " + std::to_string(s.nLayers) +
+              " must be 0 or more");
+    }
+    if (!(s.thicknessRatio >= 1.0 && s.thicknessRatio <= 10.0))
+    {
+        fatal(where("thicknessRatio") + ": boundaryLayers thicknessRatio " +
+              std::to_string(s.thicknessRatio) + " must be between 1 and 10");
+    }
+    if (!(s.maxFirstLayerThickness > 0.0))
+    {
+        fatal(where("maxFirstLayerThickness") +
+              ": boundaryLayers maxFirstLayerThickness must be positive");
+    }
+}
+
+struct EdgeUse
+{
+    label lo, hi, face; // face: index into the boundary face list
+    bool operator<(const EdgeUse& o) const
+    {
+        return lo != o.lo ? lo < o.lo : (hi != o.hi ? hi < o.hi : face < o.face);
+    }
+};
+
+struct NewFace
+{
+    label owner, neighbour, patch, seq, vStart, vCount;
+};
+} // namespace
+
+bool BoundaryLayerSettings::any() const
+{
+    return std::any_of(patches.begin(), patches.end(),
+                       [](const PatchLayerSettings& p) { return p.nLayers > 0; });
+}
+
+BoundaryLayerSettings readBoundaryLayerSettings(const Dictionary& bl,
+                                                const std::vector<Patch>& patches)
+{
+    BoundaryLayerSettings s;
+    PatchLayerSettings global;
+    readPatchSettings(bl, global);
+    s.thicknessFraction = bl.getOrDefault<double>("thicknessFraction", s.thicknessFraction);
+    if (!(s.thicknessFraction > 0.0 && s.thicknessFraction < 0.9))
+    {
+        fatal("boundaryLayers thicknessFraction " + std::to_string(s.thicknessFraction) +
+              " must be in (0, 0.9)");
+    }
+    s.patches.assign(patches.size(), global);
+    if (const Dictionary* per = bl.findDict("patchBoundaryLayers"))
+    {
+        for (std::size_t p = 0; p < patches.size(); ++p)
+        {
+            // OpenFOAM's rule: an exact key wins, then regex keys, last one first.
+            if (const Entry* e = per->find(patches[p].name); e && e->isDict())
+            {
+                readPatchSettings(e->dict(), s.patches[p]);
+            }
+        }
+        for (const Entry& e : per->entries())
+        {
+            if (!e.isDict())
+            {
+                fatal(e.file() + ":" + std::to_string(e.line()) + ": patchBoundaryLayers entry '" +
+                      e.keyword() + "' must be a dictionary");
+            }
+            PatchLayerSettings check = global; // every entry is checked, matched or not
+            readPatchSettings(e.dict(), check);
+        }
+    }
+    return s;
+}
+
+PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings& settings,
+                              BoundaryLayerStats* statsOut)
+{
+    Timer timer;
+    BoundaryLayerStats stats;
+    auto giveUp = [&](const std::string& why)
+    {
+        stats.inserted = false;
+        stats.reason = why;
+        stats.seconds = timer.seconds();
+        if (statsOut) *statsOut = stats;
+        return mesh;
+    };
+    const label nPatches = static_cast<label>(mesh.patches.size());
+    if (static_cast<label>(settings.patches.size()) != nPatches)
+    {
+        fatal("insertBoundaryLayers: settings for " + std::to_string(settings.patches.size()) +
+              " patches, the mesh has " + std::to_string(nPatches));
+    }
+    label nL = 0;
+    for (const auto& p : settings.patches) nL = std::max(nL, p.nLayers);
+    if (nL == 0) return giveUp("no patch asks for layers");
+    stats.nLayers = nL;
+
+    const label nP = mesh.nPoints();
+    const label nC = mesh.nCells();
+    const label nI = mesh.nInternalFaces();
+    const label nB = mesh.nBoundaryFaces();
+    std::vector<label> patchOf(nB, -1);
+    for (label p = 0; p < nPatches; ++p)
+    {
+        for (label f = mesh.patches[p].start; f < mesh.patches[p].start + mesh.patches[p].size; ++f)
+        {
+            patchOf[f - nI] = p;
+        }
+    }
+    // Faces whose prisms come out invalid (folded faces over sharp edges) are dropped
+    // from the layer and the topology is rebuilt; the layer then ends there as at a
+    // patch without layers.
+    std::vector<char> faceLayered(nB, 0);
+    for (label b = 0; b < nB; ++b) faceLayered[b] = settings.patches[patchOf[b]].nLayers > 0;
+    auto layered = [&](label b) { return faceLayered[b] != 0; };
+    std::vector<double> pointFraction(nP, 1.0); // of the full stack thickness
+    label nDropped = 0, firstLayered = 0;
+    PolyMesh out;
+    std::vector<label> layeredPoints, rank;
+    std::vector<double> thickness;
+    label nLP = 0;
+    for (int attempt = 0;; ++attempt)
+    {
+        stats.nBorderPoints = 0;
+        // Point normals (area-weighted) of the layered and of the other boundary faces,
+        // the local face size, and the settings' patch at each layered point.
+        std::vector<Vector> layerNormal(nP, Vector::Zero()), otherNormal(nP, Vector::Zero());
+        std::vector<double> sizeSum(nP, 0.0);
+        std::vector<label> nLayeredFacesAt(nP, 0), settingsPatch(nP, -1);
+        std::vector<label> layeredFaces; // boundary index b
+        for (label b = 0; b < nB; ++b)
+        {
+            Point c;
+            Vector a;
+            faceCentreAndArea(mesh, nI + b, c, a);
+            const bool lay = layered(b);
+            if (lay) layeredFaces.push_back(b);
+            for (label v : mesh.face(nI + b))
+            {
+                if (lay)
+                {
+                    layerNormal[v] += a;
+                    sizeSum[v] += std::sqrt(a.norm());
+                    ++nLayeredFacesAt[v];
+                    if (settingsPatch[v] < 0 || patchOf[b] < settingsPatch[v])
+                        settingsPatch[v] = patchOf[b];
+                }
+                else
+                {
+                    otherNormal[v] += a;
+                }
+            }
+        }
+        const label nLF = static_cast<label>(layeredFaces.size());
+        stats.nLayeredFaces = nLF;
+        if (nLF == 0) return giveUp("the layered patches have no faces");
+        if (attempt == 0) firstLayered = nLF;
+
+        // Layered points, each with nL new points (levels 1..nL; level 0 is the original
+        // point, moved inwards, level nL stays on the surface).
+        rank.assign(nP, -1);
+        layeredPoints.clear();
+        for (label v = 0; v < nP; ++v)
+        {
+            if (nLayeredFacesAt[v] > 0)
+            {
+                rank[v] = static_cast<label>(layeredPoints.size());
+                layeredPoints.push_back(v);
+            }
+        }
+        nLP = static_cast<label>(layeredPoints.size());
+        auto level = [&](label v, label k) { return k == 0 ? v : nP + rank[v] * nL + (k - 1); };
+
+        // Inward direction and stack thickness per layered point.
+        std::vector<Vector> inward(nLP);
+        thickness.assign(nLP, 0.0);
+        std::vector<char> noDirection(nP, 0);
+        bool anyNoDirection = false;
+        for (label i = 0; i < nLP; ++i)
+        {
+            const label v = layeredPoints[i];
+            Vector d = -layerNormal[v];
+            const bool border = otherNormal[v].squaredNorm() > 0.0;
+            if (border)
+            {
+                // Slide in the unlayered patch where it meets the layer at an angle (an
+                // inlet across a wall), keeping its faces in place. Where it continues the
+                // layered wall (a face left without layers), the layer ends in a step:
+                // the point moves straight in and the unlayered face follows it.
+                ++stats.nBorderPoints;
+                const Vector m = otherNormal[v].normalized();
+                const Vector slid = d - d.dot(m) * m;
+                if (slid.norm() > 0.5 * d.norm()) d = slid;
+            }
+            const double dn = d.norm();
+            // No clear inward direction (faces facing opposite ways, or a layered patch
+            // nearly parallel to the unlayered one it meets): no layer around here.
+            if (dn < 0.1 * layerNormal[v].norm() || dn < VSMALL)
+            {
+                noDirection[v] = 1;
+                anyNoDirection = true;
+                continue;
+            }
+            inward[i] = d / dn;
+            const PatchLayerSettings& ps = settings.patches[settingsPatch[v]];
+            double total = settings.thicknessFraction * sizeSum[v] / nLayeredFacesAt[v];
+            // First (wall) layer t1 with total = t1 (1 + r + ... + r^(nL-1)).
+            const double r = ps.thicknessRatio;
+            const double series = r == 1.0 ? double(nL) : (std::pow(r, nL) - 1.0) / (r - 1.0);
+            if (total / series > ps.maxFirstLayerThickness)
+                total = ps.maxFirstLayerThickness * series;
+            thickness[i] = total;
+        }
+
+        if (anyNoDirection)
+        {
+            for (label b : layeredFaces)
+            {
+                for (label v : mesh.face(nI + b))
+                {
+                    if (noDirection[v])
+                    {
+                        faceLayered[b] = 0;
+                        ++nDropped;
+                        break;
+                    }
+                }
+            }
+            if (attempt >= 6 || nDropped > firstLayered / 3)
+            {
+                return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
+                              " faces have no clear inward direction or give invalid prisms");
+            }
+            continue;
+        }
+
+        // Topology: every face as (owner, neighbour, patch, vertices).
+        std::vector<NewFace> faces;
+        std::vector<label> verts;
+        faces.reserve(mesh.nFaces() + nLF * (2 * nL + 4 * nL));
+        auto add = [&](label own, label nei, label patch, const label* v, label n)
+        {
+            faces.push_back({own, nei, patch, static_cast<label>(faces.size()),
+                             static_cast<label>(verts.size()), n});
+            verts.insert(verts.end(), v, v + n);
+        };
+        for (label f = 0; f < nI; ++f)
+        {
+            auto fv = mesh.face(f);
+            add(mesh.owner[f], mesh.neighbour[f], -1, fv.data(), static_cast<label>(fv.size()));
+        }
+        auto prism = [&](label i, label k) { return nC + i * nL + k; };
+        std::vector<label> buf;
+        for (label i = 0; i < nLF; ++i)
+        {
+            const label b = layeredFaces[i], f = nI + b;
+            auto fv = mesh.face(f);
+            const label n = static_cast<label>(fv.size());
+            for (label k = 0; k <= nL; ++k)
+            {
+                buf.resize(n);
+                for (label j = 0; j < n; ++j) buf[j] = level(fv[j], k);
+                if (k == 0)
+                    add(mesh.owner[f], prism(i, 0), -1, buf.data(), n);
+                else if (k < nL)
+                    add(prism(i, k - 1), prism(i, k), -1, buf.data(), n);
+                else
+                    add(prism(i, nL - 1), -1, patchOf[b], buf.data(), n);
+            }
+        }
+        for (label b = 0; b < nB; ++b)
+        {
+            if (layered(b)) continue;
+            auto fv = mesh.face(nI + b);
+            add(mesh.owner[nI + b], -1, patchOf[b], fv.data(), static_cast<label>(fv.size()));
+        }
+        // Side faces: pair the boundary edges of the layered faces.
+        std::vector<EdgeUse> edges;
+        std::vector<label> edgeFrom; // the edge's first point in the face's order, per use
+        for (label b = 0; b < nB; ++b)
+        {
+            auto fv = mesh.face(nI + b);
+            const label n = static_cast<label>(fv.size());
+            for (label j = 0; j < n; ++j)
+            {
+                const label a = fv[j], c = fv[(j + 1) % n];
+                if (nLayeredFacesAt[a] == 0 || nLayeredFacesAt[c] == 0) continue;
+                edges.push_back({std::min(a, c), std::max(a, c), b});
+                (void)edgeFrom;
+            }
+        }
+        std::sort(edges.begin(), edges.end());
+        std::vector<label> layerIndex(nB, -1);
+        for (label i = 0; i < nLF; ++i) layerIndex[layeredFaces[i]] = i;
+        auto direction = [&](label b, label lo, label hi)
+        {
+            // True if face b runs lo -> hi.
+            auto fv = mesh.face(nI + b);
+            const label n = static_cast<label>(fv.size());
+            for (label j = 0; j < n; ++j)
+            {
+                if (fv[j] == lo && fv[(j + 1) % n] == hi) return true;
+            }
+            return false;
+        };
+        for (std::size_t e = 0; e < edges.size();)
+        {
+            std::size_t g = e;
+            while (g < edges.size() && edges[g].lo == edges[e].lo && edges[g].hi == edges[e].hi)
+                ++g;
+            if (g - e != 2)
+            {
+                return giveUp("boundary edge (" + std::to_string(edges[e].lo) + " " +
+                              std::to_string(edges[e].hi) + ") is used by " +
+                              std::to_string(g - e) + " boundary faces");
+            }
+            const label b1 = edges[e].face, b2 = edges[e + 1].face;
+            const label lo = edges[e].lo, hi = edges[e].hi;
+            const bool l1 = layered(b1), l2 = layered(b2);
+            e = g;
+            if (!l1 && !l2) continue;
+            for (label k = 0; k < nL; ++k)
+            {
+                // The quad (a_k, b_k, b_k+1, a_k+1) of an edge a -> b of a layered face
+                // points out of that face's prism.
+                label own, nei = -1, patch = -1, from;
+                if (l1 && l2)
+                {
+                    const label c1 = prism(layerIndex[b1], k), c2 = prism(layerIndex[b2], k);
+                    own = std::min(c1, c2);
+                    nei = std::max(c1, c2);
+                    from = own == c1 ? b1 : b2;
+                }
+                else
+                {
+                    from = l1 ? b1 : b2;
+                    own = prism(layerIndex[from], k);
+                    patch = patchOf[l1 ? b2 : b1];
+                }
+                const bool forward = direction(from, lo, hi);
+                const label a = forward ? lo : hi, c = forward ? hi : lo;
+                const label q[4] = {level(a, k), level(c, k), level(c, k + 1), level(a, k + 1)};
+                add(own, nei, patch, q, 4);
+            }
+        }
+
+        // OpenFOAM order: internal faces by (owner, neighbour), then boundary faces by patch.
+        std::vector<label> order(faces.size());
+        std::iota(order.begin(), order.end(), 0);
+        tbb::parallel_sort(order.begin(), order.end(),
+                           [&](label x, label y)
+                           {
+                               const NewFace &a = faces[x], &b = faces[y];
+                               const bool ai = a.neighbour >= 0, bi = b.neighbour >= 0;
+                               if (ai != bi) return ai;
+                               if (ai)
+                               {
+                                   if (a.owner != b.owner) return a.owner < b.owner;
+                                   if (a.neighbour != b.neighbour) return a.neighbour < b.neighbour;
+                                   return a.seq < b.seq;
+                               }
+                               if (a.patch != b.patch) return a.patch < b.patch;
+                               return a.seq < b.seq;
+                           });
+        out = PolyMesh();
+        out.points.resize(nP + nLP * nL);
+        std::copy(mesh.points.begin(), mesh.points.end(), out.points.begin());
+        std::vector<label> patchSize(nPatches, 0);
+        for (label x : order)
+        {
+            const NewFace& nf = faces[x];
+            out.addFace(std::span<const label>(verts.data() + nf.vStart, nf.vCount), nf.owner,
+                        nf.neighbour);
+            if (nf.neighbour < 0) ++patchSize[nf.patch];
+        }
+        label start = out.nInternalFaces();
+        for (label p = 0; p < nPatches; ++p)
+        {
+            Patch patch = mesh.patches[p];
+            patch.start = start;
+            patch.size = patchSize[p];
+            start += patch.size;
+            out.patches.push_back(patch);
+        }
+        out.setNCells(nC + nLF * nL);
+        stats.nPrismCells = nLF * nL;
+
+        // Geometry, shrinking the stack where a cell behind the layer comes out inverted.
+        auto placePoints = [&]()
+        {
+            tbb::parallel_for(
+                label(0), nLP,
+                [&](label i)
+                {
+                    const label v = layeredPoints[i];
+                    const PatchLayerSettings& ps = settings.patches[settingsPatch[v]];
+                    const double total = thickness[i] * pointFraction[v];
+                    const double r = ps.thicknessRatio;
+                    // Level k at depth(k) below the surface; the wall layer is
+                    // the thinnest: depth(nL-1) = t1, ratios growing inwards.
+                    double t = total * (r == 1.0 ? 1.0 / nL : (r - 1.0) / (std::pow(r, nL) - 1.0));
+                    double depth = 0.0;
+                    const Point& surface = mesh.points[v];
+                    out.points[level(v, nL)] = surface;
+                    for (label k = nL - 1; k >= 0; --k)
+                    {
+                        depth += t;
+                        t *= r;
+                        out.points[level(v, k)] = surface + depth * inward[i];
+                    }
+                });
+        };
+        const CellFaceAddressing cells = makeCellFaceAddressing(out);
+        std::vector<char> badCell;
+        bool rebuild = false;
+        for (int round = 0;; ++round)
+        {
+            placePoints();
+            // Plain vectors, not quality's MeshGeometry: fitting has a struct of that name too.
+            std::vector<Point> faceCentres, cellCentres;
+            std::vector<Vector> faceAreas;
+            std::vector<scalar> cellVolumes;
+            computeFaceGeometry(out, faceCentres, faceAreas);
+            computeCellGeometry(out, cells, faceCentres, faceAreas, cellCentres, cellVolumes);
+            // A cell is bad if checkMesh would call it so: a face pyramid (face centre and
+            // area against the cell centre) not positive, or a volume not positive.
+            const label nF = out.nFaces();
+            std::vector<char> badOwn(nF, 0), badNei(nF, 0);
+            tbb::parallel_for(tbb::blocked_range<label>(0, nF, 4096),
+                              [&](const tbb::blocked_range<label>& r)
+                              {
+                                  for (label f = r.begin(); f < r.end(); ++f)
+                                  {
+                                      const Point& fc = faceCentres[f];
+                                      const Vector& a = faceAreas[f];
+                                      const double own = a.dot(fc - cellCentres[out.owner[f]]);
+                                      const double tol = 1e-12 * a.squaredNorm();
+                                      if (own <= tol) badOwn[f] = 1;
+                                      if (f < out.nInternalFaces() &&
+                                          a.dot(fc - cellCentres[out.neighbour[f]]) >= -tol)
+                                      {
+                                          badNei[f] = 1;
+                                      }
+                                  }
+                              });
+            badCell.assign(out.nCells(), 0);
+            for (label f = 0; f < nF; ++f)
+            {
+                if (badOwn[f]) badCell[out.owner[f]] = 1;
+                if (badNei[f]) badCell[out.neighbour[f]] = 1;
+            }
+            label nBad = 0, nBadPrisms = 0;
+            for (label c = 0; c < out.nCells(); ++c)
+            {
+                nBad += badCell[c];
+                nBadPrisms += badCell[c] && c >= nC;
+            }
+            stats.shrinkRounds = round;
+            if (nBad == 0) break;
+            if (nBadPrisms > 0)
+            {
+                // Drop the faces of the bad prisms from the layer and rebuild.
+                for (label c = nC; c < out.nCells(); ++c)
+                {
+                    if (!badCell[c]) continue;
+                    const label b = layeredFaces[(c - nC) / nL];
+                    if (faceLayered[b])
+                    {
+                        faceLayered[b] = 0;
+                        ++nDropped;
+                    }
+                }
+                rebuild = true;
+                break;
+            }
+            if (round >= settings.maxShrinkRounds)
+            {
+                return giveUp(std::to_string(nBad) +
+                              " cells behind the layer stay inverted after " +
+                              std::to_string(round) + " rounds of thinner layers");
+            }
+            // Halve the stack at every layered point of a bad cell.
+            for (label c = 0; c < nC; ++c)
+            {
+                if (!badCell[c]) continue;
+                for (const label* fp = cells.begin(c); fp != cells.end(c); ++fp)
+                {
+                    for (label v : out.face(*fp))
+                    {
+                        if (v >= nP || rank[v] < 0) continue;
+                        if (pointFraction[v] == 1.0) ++stats.nShrunkPoints;
+                        pointFraction[v] *= 0.5;
+                    }
+                }
+            }
+        }
+        if (!rebuild) break;
+        if (attempt >= 6 || nDropped > firstLayered / 3)
+        {
+            return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
+                          " faces give invalid prisms");
+        }
+    } // attempts
+    stats.nDroppedFaces = nDropped;
+    stats.minThickness = 1e300;
+    for (label i = 0; i < nLP; ++i)
+    {
+        const double t = thickness[i] * pointFraction[layeredPoints[i]];
+        stats.minThickness = std::min(stats.minThickness, t);
+        stats.maxThickness = std::max(stats.maxThickness, t);
+    }
+    stats.inserted = true;
+    stats.seconds = timer.seconds();
+    if (statsOut) *statsOut = stats;
+    return out;
+}
+
+void printBoundaryLayerStats(const BoundaryLayerStats& s, std::ostream& os)
+{
+    if (!s.inserted)
+    {
+        os << "    no layers: " << s.reason << "\n";
+        return;
+    }
+    os << "    " << s.nLayers << " layers on " << s.nLayeredFaces
+       << " boundary faces: " << s.nPrismCells << " prism cells; " << s.nDroppedFaces
+       << " faces left without layers (invalid prisms); " << s.nBorderPoints
+       << " points where the layer ends\n";
+    os << "    stack thickness " << s.minThickness << " .. " << s.maxThickness << ", "
+       << s.nShrunkPoints << " points thinned to keep cells valid (" << s.shrinkRounds
+       << " thinning rounds), " << s.seconds << " s\n";
+}
+} // namespace pm

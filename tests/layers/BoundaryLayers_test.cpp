@@ -1,0 +1,201 @@
+// Prism layers on hand-made meshes: cell and face counts known on paper, thicknesses
+// that follow the ratio, border points that slide in the unlayered patch, every check
+// of checkMesh passing, the dictionary's errors, and 1 vs 2 threads.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include "core/Dictionary.hpp"
+#include "core/Error.hpp"
+#include "layers/BoundaryLayers.hpp"
+#include "mesh/MeshBuilders.hpp"
+#include "quality/MeshQuality.hpp"
+
+using namespace pm;
+
+namespace
+{
+BoundaryLayerSettings layersOn(const PolyMesh& m, label nLayers, double ratio = 1.0,
+                               const std::vector<std::string>& without = {})
+{
+    BoundaryLayerSettings s;
+    s.patches.resize(m.patches.size());
+    for (std::size_t p = 0; p < m.patches.size(); ++p)
+    {
+        const bool skip =
+            std::find(without.begin(), without.end(), m.patches[p].name) != without.end();
+        s.patches[p].nLayers = skip ? 0 : nLayers;
+        s.patches[p].thicknessRatio = ratio;
+    }
+    return s;
+}
+
+void expectMeshOK(const PolyMesh& m)
+{
+    const CheckMeshResults r = checkMeshQuality(m);
+    std::string failed;
+    for (const auto& f : r.failedChecks) failed += f + " ";
+    EXPECT_TRUE(r.meshOK()) << failed;
+}
+} // namespace
+
+TEST(BoundaryLayers, CubeGetsAStackOnEveryFace)
+{
+    const PolyMesh box = makeBoxMesh(4, 4, 4);
+    BoundaryLayerStats stats;
+    const PolyMesh m = insertBoundaryLayers(box, layersOn(box, 3, 1.2), &stats);
+    ASSERT_TRUE(stats.inserted) << stats.reason;
+    const label nBoundary = 6 * 16;
+    EXPECT_EQ(stats.nLayeredFaces, nBoundary);
+    EXPECT_EQ(m.nCells(), 64 + 3 * nBoundary);
+    EXPECT_EQ(m.nBoundaryFaces(), nBoundary);
+    // Points: the originals plus 3 per boundary point (6*25 - 12*5 + 8 = 98 of them).
+    EXPECT_EQ(m.nPoints(), box.nPoints() + 3 * 98);
+    // Internal faces: the old ones, the old boundary faces and 2 between layers per
+    // stack, and 3 side faces per boundary edge: a 4x4 side has 40 edges, the 12 box
+    // edges (4 segments each) are shared by two sides: 6*40 - 12*4 = 192 edges.
+    const label sideEdges = 6 * 40 - 12 * 4;
+    EXPECT_EQ(m.nInternalFaces(), box.nInternalFaces() + nBoundary * 3 + sideEdges * 3);
+    for (std::size_t p = 0; p < m.patches.size(); ++p)
+    {
+        EXPECT_EQ(m.patches[p].size, 16) << m.patches[p].name;
+    }
+    expectMeshOK(m);
+    // The wall is where it was: the bounding box is unchanged.
+    Point lo = m.points[0], hi = m.points[0];
+    for (const Point& p : m.points)
+    {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    EXPECT_NEAR(lo.minCoeff(), 0.0, 1e-12);
+    EXPECT_NEAR(hi.maxCoeff(), 1.0, 1e-12);
+}
+
+TEST(BoundaryLayers, ThicknessesGrowByTheRatioFromTheWall)
+{
+    const PolyMesh box = makeBoxMesh(6, 6, 6);
+    BoundaryLayerSettings s = layersOn(box, 3, 1.5);
+    s.thicknessFraction = 0.5;
+    const PolyMesh m = insertBoundaryLayers(box, s);
+    // The point at the middle of the zMin face: its stack goes straight up in z.
+    const Point mid(0.5, 0.5, 0.0);
+    std::vector<double> z;
+    for (const Point& p : m.points)
+    {
+        if (std::abs(p.x() - 0.5) < 1e-12 && std::abs(p.y() - 0.5) < 1e-12 && p.z() < 0.3)
+        {
+            z.push_back(p.z());
+        }
+    }
+    std::sort(z.begin(), z.end());
+    // Wall, 3 layer levels, then the first template point above (at 1/6).
+    ASSERT_GE(z.size(), 4u);
+    const double t1 = z[1] - z[0], t2 = z[2] - z[1], t3 = z[3] - z[2];
+    EXPECT_NEAR(z[0], mid.z(), 1e-12);
+    EXPECT_NEAR(t2 / t1, 1.5, 1e-9);
+    EXPECT_NEAR(t3 / t2, 1.5, 1e-9);
+    // Stack = half the face size (1/6).
+    EXPECT_NEAR(t1 + t2 + t3, 0.5 / 6.0, 1e-9);
+}
+
+TEST(BoundaryLayers, FirstLayerCap)
+{
+    const PolyMesh box = makeBoxMesh(4, 4, 4);
+    BoundaryLayerSettings s = layersOn(box, 2, 1.0);
+    for (auto& p : s.patches) p.maxFirstLayerThickness = 0.01;
+    BoundaryLayerStats stats;
+    insertBoundaryLayers(box, s, &stats);
+    ASSERT_TRUE(stats.inserted);
+    EXPECT_NEAR(stats.maxThickness, 0.02, 1e-12);
+}
+
+TEST(BoundaryLayers, UnlayeredPatchesTakeTheSideFaces)
+{
+    // A channel: layers on the four walls, none on the inlet (xMin) and outlet (xMax).
+    const PolyMesh box = makeBoxMesh(8, 4, 4);
+    BoundaryLayerStats stats;
+    const PolyMesh m = insertBoundaryLayers(box, layersOn(box, 2, 1.2, {"xMin", "xMax"}), &stats);
+    ASSERT_TRUE(stats.inserted) << stats.reason;
+    EXPECT_EQ(stats.nLayeredFaces, 4 * 32);
+    // Inlet: its 16 faces plus 2 side quads per border edge (4 sides x 4 edges).
+    EXPECT_EQ(m.patches[0].size, 16 + 2 * 16);
+    EXPECT_EQ(m.patches[1].size, 16 + 2 * 16);
+    EXPECT_GT(stats.nBorderPoints, 0);
+    expectMeshOK(m);
+    // The inlet stays flat: every point of xMin faces still has x = 0.
+    for (label f = m.patches[0].start; f < m.patches[0].start + m.patches[0].size; ++f)
+    {
+        for (label v : m.face(f)) EXPECT_NEAR(m.points[v].x(), 0.0, 1e-12);
+    }
+}
+
+TEST(BoundaryLayers, NoLayersAskedLeavesTheMesh)
+{
+    const PolyMesh box = makeBoxMesh(2, 2, 2);
+    BoundaryLayerStats stats;
+    const PolyMesh m = insertBoundaryLayers(box, layersOn(box, 0), &stats);
+    EXPECT_FALSE(stats.inserted);
+    EXPECT_EQ(m.nCells(), box.nCells());
+}
+
+TEST(BoundaryLayers, DictionaryAsCfMeshWritesIt)
+{
+    const PolyMesh box = makeBoxMesh(2, 2, 2);
+    const Dictionary d = Dictionary::parse(R"(
+        nLayers 1;
+        thicknessRatio 1.1;
+        patchBoundaryLayers
+        {
+            "y.*" { nLayers 3; thicknessRatio 1.3; }
+            zMax { nLayers 0; }
+        }
+    )",
+                                           "meshDict");
+    const BoundaryLayerSettings s = readBoundaryLayerSettings(d, box.patches);
+    ASSERT_EQ(s.patches.size(), 6u);
+    EXPECT_EQ(s.patches[0].nLayers, 1);
+    EXPECT_DOUBLE_EQ(s.patches[0].thicknessRatio, 1.1);
+    EXPECT_EQ(s.patches[2].nLayers, 3);
+    EXPECT_DOUBLE_EQ(s.patches[3].thicknessRatio, 1.3);
+    EXPECT_EQ(s.patches[5].nLayers, 0);
+    EXPECT_TRUE(s.any());
+}
+
+TEST(BoundaryLayers, BadDictionaryValuesNameTheLine)
+{
+    const std::vector<Patch> none;
+    for (const char* text : {"nLayers -1;", "thicknessRatio 0.5;", "maxFirstLayerThickness 0;",
+                             "patchBoundaryLayers { walls 3; }",
+                             "patchBoundaryLayers { walls { thicknessRatio 0; } }"})
+    {
+        const Dictionary d = Dictionary::parse(std::string("\n") + text, "meshDict");
+        try
+        {
+            readBoundaryLayerSettings(d, none);
+            ADD_FAILURE() << "accepted: " << text;
+        }
+        catch (const FatalError& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("meshDict"), std::string::npos) << e.what();
+        }
+    }
+}
+
+TEST(BoundaryLayers, SameResultWithOneAndTwoThreads)
+{
+    const PolyMesh box = makeBoxMesh(10, 8, 6);
+    PolyMesh a, b;
+    {
+        tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+        a = insertBoundaryLayers(box, layersOn(box, 3, 1.2, {"zMax"}));
+    }
+    {
+        tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
+        b = insertBoundaryLayers(box, layersOn(box, 3, 1.2, {"zMax"}));
+    }
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(a.faceVertices, b.faceVertices);
+    EXPECT_EQ(a.owner, b.owner);
+    EXPECT_EQ(a.neighbour, b.neighbour);
+}
