@@ -60,6 +60,30 @@ struct NewFace
 {
     label owner, neighbour, patch, seq, vStart, vCount;
 };
+
+// OpenFOAM's face skewness (primitiveMeshCheck): the offset of the face centre from the
+// line between the cell centres (for a boundary face, from the normal through the cell
+// centre), over the face's extent in that direction.
+double faceSkewness(const PolyMesh& m, label f, const Point& fc, const Vector& area,
+                    const Point& ownCentre, const Point* neiCentre)
+{
+    const Vector cpf = fc - ownCentre;
+    Vector d;
+    if (neiCentre)
+    {
+        d = *neiCentre - ownCentre;
+    }
+    else
+    {
+        const Vector n = area / (area.norm() + VSMALL);
+        d = n * n.dot(cpf);
+    }
+    const Vector sv = cpf - (area.dot(cpf) / (area.dot(d) + 1e-150)) * d;
+    const Vector svHat = sv / (sv.norm() + 1e-150);
+    double fd = 0.2 * d.norm() + 1e-150;
+    for (label v : m.face(f)) fd = std::max(fd, std::abs(svHat.dot(m.points[v] - fc)));
+    return sv.norm() / fd;
+}
 } // namespace
 
 bool BoundaryLayerSettings::any() const
@@ -151,7 +175,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
     label nDropped = 0, firstLayered = 0;
     PolyMesh out;
     std::vector<label> layeredPoints, rank;
-    std::vector<double> thickness;
+    std::vector<double> thickness, stack; // asked for, and as placed
     label nLP = 0;
     for (int attempt = 0;; ++attempt)
     {
@@ -260,7 +284,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                     }
                 }
             }
-            if (attempt >= 6 || nDropped > firstLayered / 3)
+            if (attempt >= 40 || nDropped > firstLayered / 3)
             {
                 return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
                               " faces have no clear inward direction or give invalid prisms");
@@ -420,15 +444,43 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         stats.nPrismCells = nLF * nL;
 
         // Geometry, shrinking the stack where a cell behind the layer comes out inverted.
+        // Boundary edges between layered points, to keep neighbouring stacks within a
+        // factor 1.5 of each other (a sudden step skews the faces between them).
+        std::vector<std::pair<label, label>> stackEdges;
+        for (label b : layeredFaces)
+        {
+            auto fv = mesh.face(nI + b);
+            for (std::size_t j = 0; j < fv.size(); ++j)
+            {
+                const label a = fv[j], c = fv[(j + 1) % fv.size()];
+                if (a < c)
+                    stackEdges.push_back({rank[a], rank[c]});
+                else
+                    stackEdges.push_back({rank[c], rank[a]});
+            }
+        }
+        std::sort(stackEdges.begin(), stackEdges.end());
+        stackEdges.erase(std::unique(stackEdges.begin(), stackEdges.end()), stackEdges.end());
+        stack.assign(nLP, 0.0);
         auto placePoints = [&]()
         {
+            for (label i = 0; i < nLP; ++i)
+                stack[i] = thickness[i] * pointFraction[layeredPoints[i]];
+            for (int sweep = 0; sweep < 4; ++sweep)
+            {
+                for (const auto& [a, c] : stackEdges)
+                {
+                    stack[a] = std::min(stack[a], 1.5 * stack[c]);
+                    stack[c] = std::min(stack[c], 1.5 * stack[a]);
+                }
+            }
             tbb::parallel_for(
                 label(0), nLP,
                 [&](label i)
                 {
                     const label v = layeredPoints[i];
                     const PatchLayerSettings& ps = settings.patches[settingsPatch[v]];
-                    const double total = thickness[i] * pointFraction[v];
+                    const double total = stack[i];
                     const double r = ps.thicknessRatio;
                     // Level k at depth(k) below the surface; the wall layer is
                     // the thinnest: depth(nL-1) = t1, ratios growing inwards.
@@ -447,6 +499,8 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         const CellFaceAddressing cells = makeCellFaceAddressing(out);
         std::vector<char> badCell;
         bool rebuild = false;
+        constexpr double maxSkewness = 3.5; // checkMesh fails above 4
+        const double cosMaxNonOrth = std::cos(65.0 * 3.14159265358979 / 180.0);
         for (int round = 0;; ++round)
         {
             placePoints();
@@ -460,23 +514,60 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             // area against the cell centre) not positive, or a volume not positive.
             const label nF = out.nFaces();
             std::vector<char> badOwn(nF, 0), badNei(nF, 0);
-            tbb::parallel_for(tbb::blocked_range<label>(0, nF, 4096),
-                              [&](const tbb::blocked_range<label>& r)
-                              {
-                                  for (label f = r.begin(); f < r.end(); ++f)
-                                  {
-                                      const Point& fc = faceCentres[f];
-                                      const Vector& a = faceAreas[f];
-                                      const double own = a.dot(fc - cellCentres[out.owner[f]]);
-                                      const double tol = 1e-12 * a.squaredNorm();
-                                      if (own <= tol) badOwn[f] = 1;
-                                      if (f < out.nInternalFaces() &&
-                                          a.dot(fc - cellCentres[out.neighbour[f]]) >= -tol)
-                                      {
-                                          badNei[f] = 1;
-                                      }
-                                  }
-                              });
+            tbb::parallel_for(
+                tbb::blocked_range<label>(0, nF, 4096),
+                [&](const tbb::blocked_range<label>& r)
+                {
+                    for (label f = r.begin(); f < r.end(); ++f)
+                    {
+                        const Point& fc = faceCentres[f];
+                        const Vector& a = faceAreas[f];
+                        const double ownPyramid = a.dot(fc - cellCentres[out.owner[f]]);
+                        const double tol = 1e-12 * a.squaredNorm();
+                        if (ownPyramid <= tol) badOwn[f] = 1;
+                        const bool internal = f < out.nInternalFaces();
+                        const label own = out.owner[f];
+                        const label nei = internal ? out.neighbour[f] : -1;
+                        if (internal && own < nC && nei < nC)
+                        {
+                            // Behind the layer: a face the moved points made too
+                            // non-orthogonal thins the layer there.
+                            bool moved = false;
+                            for (label v : out.face(f)) moved = moved || (v < nP && rank[v] >= 0);
+                            const Vector dc = cellCentres[nei] - cellCentres[own];
+                            if (moved && a.dot(dc) < cosMaxNonOrth * a.norm() * dc.norm())
+                            {
+                                badOwn[f] = 1;
+                                badNei[f] = 1;
+                            }
+                        }
+                        if (own >= nC || nei >= nC)
+                        {
+                            // checkMesh's skewness of a prism's face; a bad
+                            // one marks the prism(s) bad.
+                            const double skew =
+                                faceSkewness(out, f, fc, a, cellCentres[own],
+                                             internal ? &cellCentres[nei] : nullptr);
+                            bool bad = skew > maxSkewness;
+                            if (internal)
+                            {
+                                // and its non-orthogonality
+                                const Vector dc = cellCentres[nei] - cellCentres[own];
+                                bad = bad || a.dot(dc) < cosMaxNonOrth * a.norm() * dc.norm();
+                            }
+                            if (bad)
+                            {
+                                if (own >= nC) badOwn[f] = 1;
+                                if (nei >= nC) badNei[f] = 1;
+                            }
+                        }
+                        if (f < out.nInternalFaces() &&
+                            a.dot(fc - cellCentres[out.neighbour[f]]) >= -tol)
+                        {
+                            badNei[f] = 1;
+                        }
+                    }
+                });
             badCell.assign(out.nCells(), 0);
             for (label f = 0; f < nF; ++f)
             {
@@ -493,19 +584,27 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             if (nBad == 0) break;
             if (nBadPrisms > 0)
             {
-                // Drop the faces of the bad prisms from the layer and rebuild.
+                // Drop the faces of the bad prisms, and the layered faces around them
+                // (so the hole converges in few rebuilds), from the layer; rebuilt below,
+                // after the thinning for the bad cells behind the layer.
+                std::vector<char> dropAt(nP, 0);
                 for (label c = nC; c < out.nCells(); ++c)
                 {
                     if (!badCell[c]) continue;
-                    const label b = layeredFaces[(c - nC) / nL];
-                    if (faceLayered[b])
+                    for (label v : mesh.face(nI + layeredFaces[(c - nC) / nL])) dropAt[v] = 1;
+                }
+                for (label b : layeredFaces)
+                {
+                    for (label v : mesh.face(nI + b))
                     {
-                        faceLayered[b] = 0;
-                        ++nDropped;
+                        if (dropAt[v] && faceLayered[b])
+                        {
+                            faceLayered[b] = 0;
+                            ++nDropped;
+                        }
                     }
                 }
                 rebuild = true;
-                break;
             }
             if (round >= settings.maxShrinkRounds)
             {
@@ -513,7 +612,9 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                               " cells behind the layer stay inverted after " +
                               std::to_string(round) + " rounds of thinner layers");
             }
-            // Halve the stack at every layered point of a bad cell.
+            // Halve the stack once at every layered point of a bad cell; a point that
+            // would go below a quarter (too thin: aspect ratio) ends the layer instead.
+            std::vector<char> halve(nP, 0);
             for (label c = 0; c < nC; ++c)
             {
                 if (!badCell[c]) continue;
@@ -521,15 +622,40 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 {
                     for (label v : out.face(*fp))
                     {
-                        if (v >= nP || rank[v] < 0) continue;
-                        if (pointFraction[v] == 1.0) ++stats.nShrunkPoints;
-                        pointFraction[v] *= 0.5;
+                        if (v < nP && rank[v] >= 0) halve[v] = 1;
                     }
                 }
             }
+            bool dropAny = false;
+            for (label v = 0; v < nP; ++v)
+            {
+                if (!halve[v]) continue;
+                if (pointFraction[v] == 1.0) ++stats.nShrunkPoints;
+                if (pointFraction[v] > 0.3)
+                {
+                    pointFraction[v] *= 0.5;
+                    continue;
+                }
+                dropAny = true;
+                for (label b : layeredFaces)
+                {
+                    if (!faceLayered[b]) continue;
+                    for (label w : mesh.face(nI + b))
+                    {
+                        if (w == v)
+                        {
+                            faceLayered[b] = 0;
+                            ++nDropped;
+                            break;
+                        }
+                    }
+                }
+            }
+            if (dropAny) rebuild = true;
+            if (rebuild) break;
         }
         if (!rebuild) break;
-        if (attempt >= 6 || nDropped > firstLayered / 3)
+        if (attempt >= 40 || nDropped > firstLayered / 3)
         {
             return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
                           " faces give invalid prisms");
@@ -539,7 +665,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
     stats.minThickness = 1e300;
     for (label i = 0; i < nLP; ++i)
     {
-        const double t = thickness[i] * pointFraction[layeredPoints[i]];
+        const double t = stack[i];
         stats.minThickness = std::min(stats.minThickness, t);
         stats.maxThickness = std::max(stats.maxThickness, t);
     }

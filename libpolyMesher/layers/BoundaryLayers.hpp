@@ -35,7 +35,7 @@ struct BoundaryLayerSettings
 {
     std::vector<PatchLayerSettings> patches; // one per mesh patch
     // Total thickness of the stack as a fraction of the local boundary face size.
-    double thicknessFraction = 0.4;
+    double thicknessFraction = 0.3;
     int maxShrinkRounds = 8;
 
     bool any() const;

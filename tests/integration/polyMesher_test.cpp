@@ -185,6 +185,58 @@ TEST(PolyMesherWorkflow, BadSettingsStopBeforeAnyOutput)
     }
 }
 
+// Prism layers on the pipe walls, none on the inlet and outlet: the layer ends on them.
+TEST(PolyMesherWorkflow, BoundaryLayersOnThePipeWalls)
+{
+    const fs::path c = generatedTutorial("pipeBend");
+    std::ofstream(c / "system" / "meshDict", std::ios::app)
+        << "\nboundaryLayers { nLayers 0; patchBoundaryLayers { walls { nLayers 3; "
+           "thicknessRatio 1.2; } } }\n";
+    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const double prisms =
+        figure(r.output, "3 layers on [0-9]+ boundary faces: ([0-9]+) prism cells");
+    EXPECT_GT(prisms, 1000) << r.output;
+    EXPECT_EQ(r.output.find("written without layers"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("not inserted"), std::string::npos) << r.output;
+    if (!haveOpenFoam()) return;
+    const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + c.string()));
+    EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
+    // Every prism is a cell of its own (polygon prisms are polyhedra to checkMesh).
+    const double fitted = figure(r.output, "Boundary fitting: ([0-9]+) cells");
+    EXPECT_EQ(figure(check.output, "cells: +([0-9]+)"), fitted + prisms) << check.output;
+    EXPECT_LT(figure(check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)"), 70.0);
+}
+
+// The same through the case directory: fitBoundary's mesh, then generateBoundaryLayers.
+TEST(PolyMesherWorkflow, GenerateBoundaryLayersUtility)
+{
+    const fs::path c = generatedTutorial("pipeBend");
+    const std::string caseArg = " -case " + c.string();
+    for (const char* tool : {"octreeMesh", "polyDual", "fitBoundary"})
+    {
+        const CommandResult r = run((binDir / tool).string() + caseArg);
+        ASSERT_EQ(r.status, 0) << tool << "\n" << r.output;
+    }
+    const fs::path meshDict = c / "system" / "meshDict";
+    const std::string good = readAll(meshDict);
+    // A bad value stops before anything is written.
+    std::ofstream(meshDict) << good << "\nboundaryLayers { nLayers 2; thicknessRatio 0.2; }\n";
+    const std::string before = polyMeshBytes(c);
+    CommandResult r = run((binDir / "generateBoundaryLayers").string() + caseArg);
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.output.find("thicknessRatio"), std::string::npos) << r.output;
+    EXPECT_TRUE(before == polyMeshBytes(c));
+
+    std::ofstream(meshDict) << good << "\nboundaryLayers { nLayers 2; }\n";
+    r = run((binDir / "generateBoundaryLayers").string() + caseArg);
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("prism cells"), std::string::npos) << r.output;
+    if (!haveOpenFoam()) return;
+    const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + c.string()));
+    EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
+}
+
 TEST(PolyMesherWorkflow, SolversRunOnThePipeBend)
 {
     if (!haveOpenFoam() || !fs::exists("/usr/bin/simpleFoam"))
