@@ -177,8 +177,10 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
     std::vector<label> layeredPoints, rank;
     std::vector<double> thickness, stack; // asked for, and as placed
     label nLP = 0;
+    int attemptsMade = 0;
     for (int attempt = 0;; ++attempt)
     {
+        attemptsMade = attempt;
         stats.nBorderPoints = 0;
         // Point normals (area-weighted) of the layered and of the other boundary faces,
         // the local face size, and the settings' patch at each layered point.
@@ -580,8 +582,8 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 nBad += badCell[c];
                 nBadPrisms += badCell[c] && c >= nC;
             }
-            stats.shrinkRounds = round;
             if (nBad == 0) break;
+            ++stats.shrinkRounds;
             if (nBadPrisms > 0)
             {
                 // Drop the faces of the bad prisms, and the layered faces around them
@@ -662,6 +664,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         }
     } // attempts
     stats.nDroppedFaces = nDropped;
+    stats.attempts = attemptsMade;
     stats.minThickness = 1e300;
     for (label i = 0; i < nLP; ++i)
     {
@@ -687,7 +690,7 @@ void printBoundaryLayerStats(const BoundaryLayerStats& s, std::ostream& os)
        << " faces left without layers (invalid prisms); " << s.nBorderPoints
        << " points where the layer ends\n";
     os << "    stack thickness " << s.minThickness << " .. " << s.maxThickness << ", "
-       << s.nShrunkPoints << " points thinned to keep cells valid (" << s.shrinkRounds
-       << " thinning rounds), " << s.seconds << " s\n";
+       << s.nShrunkPoints << " points thinned to keep cells valid; " << s.shrinkRounds
+       << " checks failed, " << s.attempts << " rebuilds; " << s.seconds << " s\n";
 }
 } // namespace pm

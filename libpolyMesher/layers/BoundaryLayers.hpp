@@ -59,7 +59,8 @@ struct BoundaryLayerStats
     label nDroppedFaces = 0;   // faces left without layers (their prisms were invalid)
     double minThickness = 0.0; // of the stack, over the layered points
     double maxThickness = 0.0;
-    int shrinkRounds = 0;
+    int shrinkRounds = 0; // geometry checks that failed (thinning or dropping followed)
+    int attempts = 0;     // topology rebuilds after dropping faces
     double seconds = 0.0;
 };
 
