@@ -6,6 +6,7 @@
 #include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
 #include "fitting/PatchAssignment.hpp"
+#include "mesh/SymmetryPlanes.hpp"
 
 namespace pm
 {
@@ -137,6 +138,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         t.reset();
         assignPatchesFromSurface(mesh, surface);
         if (renameDict) renameBoundary(mesh, *renameDict);
+        demoteNonPlanarSymmetryPlanesWithWarning(mesh);
         info() << "    patches:";
         for (const Patch& p : mesh.patches)
             info() << ' ' << p.name << " (" << p.type << ", " << p.size << ")";

@@ -9,6 +9,7 @@
 #include "fitting/BoundaryFitter.hpp"
 #include "fitting/PatchAssignment.hpp"
 #include "layers/BoundaryLayers.hpp"
+#include "mesh/SymmetryPlanes.hpp"
 #include "morph/TemplateMorph.hpp"
 #include "octree/Octree.hpp"
 #include "octree/OctreeSettings.hpp"
@@ -222,6 +223,9 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         }
     }
 
+    // Whatever path the mesh took (fitted, template fallback, layers), OpenFOAM must
+    // be able to read its symmetry planes.
+    if (lastStage >= stageIndex("patchAssignment")) demoteNonPlanarSymmetryPlanesWithWarning(mesh);
     if (!verdict) verdict = meshVerdict(mesh);
     if (summary)
     {

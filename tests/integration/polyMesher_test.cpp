@@ -281,7 +281,9 @@ TEST_P(SharedCase, MeshOK)
     meshAndJudge(scratchCase(from, GetParam()));
 }
 
+// Every shared case but the saw (942 k cells, about a minute: run by hand, see the
+// closing note), including sBend's symmetryPlane patch that OpenFOAM must be able to read.
 INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
-                         ::testing::Values("cutCubeOctree", "elbow_90degree", "singleOrifice"));
-// The other shared cases take minutes each in today's boundary fitting: they are run
-// by bench/snappy/compare.py, not in the test budget.
+                         ::testing::Values("cutCubeOctree", "elbow_90degree", "singleOrifice",
+                                           "sBendOctree", "socketOctree", "asmoOctree",
+                                           "multipleOrifices"));

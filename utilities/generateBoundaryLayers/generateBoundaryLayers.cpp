@@ -10,6 +10,7 @@
 #include "core/Log.hpp"
 #include "layers/BoundaryLayers.hpp"
 #include "mesh/PolyMeshIO.hpp"
+#include "mesh/SymmetryPlanes.hpp"
 #include "workflow/MeshVerdict.hpp"
 
 namespace fs = std::filesystem;
@@ -41,7 +42,8 @@ int main(int argc, char** argv)
                            << settings.patches[p].nLayers << " layers\n";
             }
             pm::BoundaryLayerStats stats;
-            const pm::PolyMesh layered = pm::insertBoundaryLayers(mesh, settings, &stats);
+            pm::PolyMesh layered = pm::insertBoundaryLayers(mesh, settings, &stats);
+            pm::demoteNonPlanarSymmetryPlanesWithWarning(layered);
             pm::printBoundaryLayerStats(stats, pm::info());
             if (!stats.inserted) pm::fatal("no boundary layers inserted: " + stats.reason);
             const pm::MeshVerdict verdict = pm::meshVerdict(layered);
