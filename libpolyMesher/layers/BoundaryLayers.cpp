@@ -177,6 +177,14 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
     std::vector<label> layeredPoints, rank;
     std::vector<double> thickness, stack; // asked for, and as placed
     label nLP = 0;
+    // The input mesh does not change between attempts: its boundary face areas once.
+    std::vector<Vector> boundaryArea(nB);
+    tbb::parallel_for(label(0), nB,
+                      [&](label b)
+                      {
+                          Point c;
+                          faceCentreAndArea(mesh, nI + b, c, boundaryArea[b]);
+                      });
     int attemptsMade = 0;
     for (int attempt = 0;; ++attempt)
     {
@@ -190,9 +198,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         std::vector<label> layeredFaces; // boundary index b
         for (label b = 0; b < nB; ++b)
         {
-            Point c;
-            Vector a;
-            faceCentreAndArea(mesh, nI + b, c, a);
+            const Vector& a = boundaryArea[b];
             const bool lay = layered(b);
             if (lay) layeredFaces.push_back(b);
             for (label v : mesh.face(nI + b))
@@ -215,6 +221,25 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         stats.nLayeredFaces = nLF;
         if (nLF == 0) return giveUp("the layered patches have no faces");
         if (attempt == 0) firstLayered = nLF;
+        // Takes out of the layer every layered face with a flagged point; returns how many.
+        auto unlayerFacesAt = [&](const std::vector<char>& at)
+        {
+            label n = 0;
+            for (label b : layeredFaces)
+            {
+                if (!faceLayered[b]) continue;
+                for (label v : mesh.face(nI + b))
+                {
+                    if (at[v])
+                    {
+                        faceLayered[b] = 0;
+                        ++n;
+                        break;
+                    }
+                }
+            }
+            return n;
+        };
 
         // Layered points, each with nL new points (levels 1..nL; level 0 is the original
         // point, moved inwards, level nL stays on the surface).
@@ -274,18 +299,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
 
         if (anyNoDirection)
         {
-            for (label b : layeredFaces)
-            {
-                for (label v : mesh.face(nI + b))
-                {
-                    if (noDirection[v])
-                    {
-                        faceLayered[b] = 0;
-                        ++nDropped;
-                        break;
-                    }
-                }
-            }
+            nDropped += unlayerFacesAt(noDirection);
             if (attempt >= 40 || nDropped > firstLayered / 3)
             {
                 return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
@@ -336,7 +350,6 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         }
         // Side faces: pair the boundary edges of the layered faces.
         std::vector<EdgeUse> edges;
-        std::vector<label> edgeFrom; // the edge's first point in the face's order, per use
         for (label b = 0; b < nB; ++b)
         {
             auto fv = mesh.face(nI + b);
@@ -346,7 +359,6 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 const label a = fv[j], c = fv[(j + 1) % n];
                 if (nLayeredFacesAt[a] == 0 || nLayeredFacesAt[c] == 0) continue;
                 edges.push_back({std::min(a, c), std::max(a, c), b});
-                (void)edgeFrom;
             }
         }
         std::sort(edges.begin(), edges.end());
@@ -595,17 +607,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                     if (!badCell[c]) continue;
                     for (label v : mesh.face(nI + layeredFaces[(c - nC) / nL])) dropAt[v] = 1;
                 }
-                for (label b : layeredFaces)
-                {
-                    for (label v : mesh.face(nI + b))
-                    {
-                        if (dropAt[v] && faceLayered[b])
-                        {
-                            faceLayered[b] = 0;
-                            ++nDropped;
-                        }
-                    }
-                }
+                nDropped += unlayerFacesAt(dropAt);
                 rebuild = true;
             }
             if (round >= settings.maxShrinkRounds)
@@ -629,6 +631,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 }
             }
             bool dropAny = false;
+            std::vector<char> endsLayer(nP, 0);
             for (label v = 0; v < nP; ++v)
             {
                 if (!halve[v]) continue;
@@ -638,21 +641,10 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                     pointFraction[v] *= 0.5;
                     continue;
                 }
+                endsLayer[v] = 1;
                 dropAny = true;
-                for (label b : layeredFaces)
-                {
-                    if (!faceLayered[b]) continue;
-                    for (label w : mesh.face(nI + b))
-                    {
-                        if (w == v)
-                        {
-                            faceLayered[b] = 0;
-                            ++nDropped;
-                            break;
-                        }
-                    }
-                }
             }
+            if (dropAny) nDropped += unlayerFacesAt(endsLayer);
             if (dropAny) rebuild = true;
             if (rebuild) break;
         }
