@@ -45,8 +45,6 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     FittingGeometry geom(mesh, addr);
     logStep("template", mesh, addr, geom, t);
 
-    // The template is valid and of good quality: the quality guard falls back on it.
-    const std::vector<Point> reference = mesh.points;
     std::vector<char> fixed(mesh.nPoints(), 0);
     // Every later stage is held to the quality bound relative to where it started.
     std::vector<Point> stageStart;
@@ -57,6 +55,21 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         const QualityGuardResult g = guardQuality(mesh, addr, stageStart, options.guard, geom);
         nStageBlended += g.nBlendedPoints;
     };
+    auto runOrthogonaliser = [&](const char* step, bool slideBoundary)
+    {
+        if (!options.orthogonalise) return;
+        t.reset();
+        OrthogonaliserOptions o = options.orthogonaliser;
+        o.slideBoundary = slideBoundary;
+        const OrthogonaliserResult r = orthogonalise(mesh, addr, fixed, o, &surface, geom);
+        info() << "    orthogonalising: " << r.nActivePoints << " points not orthogonal, "
+               << r.nMoved << " moves in " << r.nIterations << " iterations, " << r.nUndone
+               << " undone\n";
+        logStep(step, mesh, addr, geom, t);
+    };
+    // The template is valid and of good quality: the quality guard falls back on it.
+    const std::vector<Point> reference = mesh.points;
+
     t.reset();
     ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection, geom);
     info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
@@ -100,6 +113,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";
         logStep("smoothing", mesh, addr, geom, t);
     }
+    runOrthogonaliser("orthogonalised", true);
     t.reset();
     const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);

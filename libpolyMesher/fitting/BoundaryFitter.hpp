@@ -10,6 +10,7 @@
 #include "fitting/CellGeometry.hpp"
 #include "fitting/FeatureCapture.hpp"
 #include "fitting/NearestSurface.hpp"
+#include "fitting/Orthogonaliser.hpp"
 #include "fitting/Projection.hpp"
 #include "fitting/QualityGuard.hpp"
 #include "fitting/Smoother.hpp"
@@ -38,6 +39,10 @@ struct BoundaryFitterOptions
     UntanglerOptions untangling;
     SmootherOptions smoothing = finalSmoothing(); // no face may get worse
     int nOptimisationCycles = 2;                  // smoothing + untangling rounds at the end
+    // Non-orthogonality lowered on the template (interior points) and after the cycles
+    // (boundary points sliding on the surface too).
+    bool orthogonalise = true;
+    OrthogonaliserOptions orthogonaliser;
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;

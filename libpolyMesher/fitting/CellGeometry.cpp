@@ -95,11 +95,11 @@ Point centreFromFaces(const PolyMesh& mesh, std::span<const label> faces, label 
 }
 
 template <class FaceCentre, class FaceArea>
-CellShape shapeFromFaces(const PolyMesh& mesh, std::span<const label> faces, label c,
-                         const std::vector<Point>& points, const FaceCentre& centre,
-                         const FaceArea& area)
+CellFigures shapeFromFaces(const PolyMesh& mesh, std::span<const label> faces, label c,
+                           const std::vector<Point>& points, const FaceCentre& centre,
+                           const FaceArea& area)
 {
-    CellShape s;
+    CellFigures s;
     s.centre = centreFromFaces(mesh, faces, c, centre, area, s.volume);
     double minV = GREAT;
     double sumAbs = 0.0;
@@ -129,8 +129,8 @@ CellShape shapeFromFaces(const PolyMesh& mesh, std::span<const label> faces, lab
 }
 } // namespace
 
-CellShape cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
-                    const std::vector<Point>& points, label c)
+CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
+                      const std::vector<Point>& points, label c)
 {
     const auto faces = addr.cellFaces[c];
     FaceBuffer fb(faces.size());
@@ -143,10 +143,10 @@ CellShape cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
         [&](std::size_t i) -> const Vector& { return fb.area[i]; });
 }
 
-CellShape cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
-                             const std::vector<Point>& points,
-                             const std::vector<Point>& faceCentres,
-                             const std::vector<Vector>& faceAreas, label c)
+CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
+                               const std::vector<Point>& points,
+                               const std::vector<Point>& faceCentres,
+                               const std::vector<Vector>& faceAreas, label c)
 {
     const auto faces = addr.cellFaces[c];
     return shapeFromFaces(
@@ -305,7 +305,7 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
     const label nC = mesh.nCells();
     const label nF = mesh.nFaces();
     const label nI = mesh.nInternalFaces();
-    const std::vector<CellShape>& shapes = geom.cells;
+    const std::vector<CellFigures>& shapes = geom.cells;
     std::vector<double> cosine(nI), skewness(nF);
     tbb::parallel_for(label(0), nF,
                       [&](label f)

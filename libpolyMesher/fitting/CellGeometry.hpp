@@ -16,7 +16,7 @@ namespace pm
 void faceCentreAndArea(const std::vector<Point>& points, std::span<const label> face, Point& centre,
                        Vector& area);
 
-struct CellShape
+struct CellFigures
 {
     Point centre = Point::Zero();
     double volume = 0.0;
@@ -27,8 +27,8 @@ struct CellShape
 };
 
 // Centre, volume and tet quality of cell c with the given point positions.
-CellShape cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
-                    const std::vector<Point>& points, label c);
+CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
+                      const std::vector<Point>& points, label c);
 
 // Face centres and areas and the shape of every cell for one set of point positions.
 // The fitting keeps one up to date while it moves points: only the faces and cells
@@ -38,7 +38,7 @@ struct FittingGeometry
 {
     std::vector<Point> faceCentres;
     std::vector<Vector> faceAreas;
-    std::vector<CellShape> cells;
+    std::vector<CellFigures> cells;
 
     FittingGeometry() = default;
     FittingGeometry(const PolyMesh& mesh, const MeshAddressing& addr) { build(mesh, addr); }
@@ -65,10 +65,10 @@ private:
 };
 
 // Shape of cell c from face centres and areas already computed for points.
-CellShape cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
-                             const std::vector<Point>& points,
-                             const std::vector<Point>& faceCentres,
-                             const std::vector<Vector>& faceAreas, label c);
+CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
+                               const std::vector<Point>& points,
+                               const std::vector<Point>& faceCentres,
+                               const std::vector<Vector>& faceAreas, label c);
 
 // Centres only (OpenFOAM definition), for all cells, in parallel.
 void cellCentres(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<Point>& points,

@@ -35,8 +35,8 @@ struct FaceFigures
 // Figures of face f from its centre and area and its cells' shapes (nei null on the
 // boundary).
 FaceFigures faceFigures(const PolyMesh& mesh, const std::vector<Point>& points, label f,
-                        const Point& cf, const Vector& sf, const CellShape& own,
-                        const CellShape* nei)
+                        const Point& cf, const Vector& sf, const CellFigures& own,
+                        const CellFigures* nei)
 {
     FaceFigures r;
     r.cellsInverted = own.minTetVolume <= 0.0 || (nei && nei->minTetVolume <= 0.0);
@@ -117,7 +117,7 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
         // in both.
         std::vector<Point> refCentre(nF);
         std::vector<Vector> refArea(nF);
-        std::vector<CellShape> refCell(nC);
+        std::vector<CellFigures> refCell(nC);
         tbb::parallel_for(std::size_t(0), cFaces.size(),
                           [&](std::size_t i)
                           {
@@ -131,7 +131,7 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
                               refCell[c] =
                                   cellShapeFromFaces(mesh, addr, reference, refCentre, refArea, c);
                           });
-        auto refShape = [&](label c) -> const CellShape&
+        auto refShape = [&](label c) -> const CellFigures&
         { return candidateCell[c] ? refCell[c] : geom.cells[c]; };
         tbb::parallel_for(std::size_t(0), cFaces.size(),
                           [&](std::size_t i)

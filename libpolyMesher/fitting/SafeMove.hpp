@@ -14,7 +14,7 @@ namespace pm
 {
 struct SafeMoveOptions
 {
-    // A touched cell is acceptable if its tet quality (CellShape::tetQuality) stays at
+    // A touched cell is acceptable if its tet quality (CellFigures::tetQuality) stays at
     // least min(minTetQuality, its quality before the move).
     double minTetQuality = 0.02;
     int maxHalvings = 4;

@@ -32,7 +32,7 @@ LocalScore score(const PolyMesh& mesh, const MeshAddressing& addr, label p, doub
     LocalScore s;
     for (label c : addr.pointCells[p])
     {
-        const CellShape cs = cellShape(mesh, addr, mesh.points, c);
+        const CellFigures cs = cellShape(mesh, addr, mesh.points, c);
         if (cs.minTetVolume <= 0.0) ++s.nInverted;
         s.minTet = std::min(s.minTet, std::min(cs.minTetVolume / refVolume, cap));
     }
@@ -275,7 +275,7 @@ UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::
             bool anyInverted = false;
             for (label c : bad)
             {
-                const CellShape cs = cellShape(mesh, addr, mesh.points, c);
+                const CellFigures cs = cellShape(mesh, addr, mesh.points, c);
                 anyBad = anyBad || cs.tetQuality < options.targetTetQuality;
                 anyInverted = anyInverted || cs.minTetVolume <= 0.0;
             }

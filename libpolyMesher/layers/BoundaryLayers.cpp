@@ -11,6 +11,7 @@
 
 #include "core/Error.hpp"
 #include "core/Log.hpp"
+#include "fitting/Orthogonaliser.hpp"
 #include "quality/MeshGeometry.hpp"
 
 namespace pm
@@ -542,17 +543,27 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                         const bool internal = f < out.nInternalFaces();
                         const label own = out.owner[f];
                         const label nei = internal ? out.neighbour[f] : -1;
-                        if (internal && own < nC && nei < nC)
+                        if (own < nC && nei < nC)
                         {
                             // Behind the layer: a face the moved points made too
-                            // non-orthogonal thins the layer there.
+                            // non-orthogonal or too skewed thins the layer there.
                             bool moved = false;
                             for (label v : out.face(f)) moved = moved || (v < nP && rank[v] >= 0);
-                            const Vector dc = cellCentres[nei] - cellCentres[own];
-                            if (moved && a.dot(dc) < cosMaxNonOrth * a.norm() * dc.norm())
+                            if (moved)
                             {
-                                badOwn[f] = 1;
-                                badNei[f] = 1;
+                                bool bad = faceSkewness(out, f, fc, a, cellCentres[own],
+                                                        internal ? &cellCentres[nei] : nullptr) >
+                                           maxSkewness;
+                                if (internal)
+                                {
+                                    const Vector dc = cellCentres[nei] - cellCentres[own];
+                                    bad = bad || a.dot(dc) < cosMaxNonOrth * a.norm() * dc.norm();
+                                }
+                                if (bad)
+                                {
+                                    badOwn[f] = 1;
+                                    if (internal) badNei[f] = 1;
+                                }
                             }
                         }
                         if (own >= nC || nei >= nC)
@@ -665,6 +676,23 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         stats.maxThickness = std::max(stats.maxThickness, t);
     }
     stats.inserted = true;
+    if (settings.orthogonaliseBehind)
+    {
+        // The cells behind the layer were squeezed towards the inside: lower their
+        // non-orthogonality with the prisms held as they are.
+        const MeshAddressing addr(out);
+        FittingGeometry geom(out, addr);
+        std::vector<char> fixed(out.nPoints(), 0);
+        for (label c = nC; c < out.nCells(); ++c)
+        {
+            for (label f : addr.cellFaces[c])
+            {
+                for (label v : out.face(f)) fixed[v] = 1;
+            }
+        }
+        const OrthogonaliserResult r = orthogonalise(out, addr, fixed, {}, nullptr, geom);
+        stats.nOrthogonalisedMoves = r.nMoved;
+    }
     stats.seconds = timer.seconds();
     if (statsOut) *statsOut = stats;
     return out;
@@ -683,6 +711,7 @@ void printBoundaryLayerStats(const BoundaryLayerStats& s, std::ostream& os)
        << " points where the layer ends\n";
     os << "    stack thickness " << s.minThickness << " .. " << s.maxThickness << ", "
        << s.nShrunkPoints << " points thinned to keep cells valid; " << s.shrinkRounds
-       << " checks failed, " << s.attempts << " rebuilds; " << s.seconds << " s\n";
+       << " checks failed, " << s.attempts << " rebuilds; " << s.nOrthogonalisedMoves
+       << " point moves behind the layer for orthogonality; " << s.seconds << " s\n";
 }
 } // namespace pm

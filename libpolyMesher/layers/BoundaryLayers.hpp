@@ -11,7 +11,8 @@
 // move would invert a cell behind the layer, the thickness there is halved, a few times
 // at most. If that is not enough the layers are not inserted and the result says why. Every layered
 // patch gets the same number of layers (the largest asked for), because stacks of different heights
-// would need hanging points.
+// would need hanging points. Last, the cells behind the layer are orthogonalised (the
+// fitting's Orthogonaliser, prism points fixed).
 #pragma once
 
 #include <ostream>
@@ -37,6 +38,8 @@ struct BoundaryLayerSettings
     // Total thickness of the stack as a fraction of the local boundary face size.
     double thicknessFraction = 0.3;
     int maxShrinkRounds = 8;
+    // Lower the non-orthogonality of the cells behind the layer after the insertion.
+    bool orthogonaliseBehind = true;
 
     bool any() const;
 };
@@ -59,8 +62,9 @@ struct BoundaryLayerStats
     label nDroppedFaces = 0;   // faces left without layers (their prisms were invalid)
     double minThickness = 0.0; // of the stack, over the layered points
     double maxThickness = 0.0;
-    int shrinkRounds = 0; // geometry checks that failed (thinning or dropping followed)
-    int attempts = 0;     // topology rebuilds after dropping faces
+    int shrinkRounds = 0;           // geometry checks that failed (thinning or dropping followed)
+    int attempts = 0;               // topology rebuilds after dropping faces
+    label nOrthogonalisedMoves = 0; // point moves behind the layer (Orthogonaliser)
     double seconds = 0.0;
 };
 

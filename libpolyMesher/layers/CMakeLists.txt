@@ -1,1 +1,1 @@
-pm_module(layers DEPENDS core geometry mesh quality LIBS TBB::tbb)
+pm_module(layers DEPENDS core geometry mesh quality fitting LIBS TBB::tbb)

@@ -15,7 +15,7 @@ TEST(CellGeometry, UnitCubeCells)
     EXPECT_EQ(addr.boundaryPoints.size(), 64u - 8u); // all but the 2x2x2 interior points
     for (label c = 0; c < m.nCells(); ++c)
     {
-        const CellShape s = cellShape(m, addr, m.points, c);
+        const CellFigures s = cellShape(m, addr, m.points, c);
         EXPECT_NEAR(s.volume, 1.0, 1e-12);
         EXPECT_NEAR(s.tetQuality, 1.0, 1e-12); // 24 equal tets
         const int i = c % 3, j = (c / 3) % 3, k = c / 9;

@@ -1,0 +1,262 @@
+#include "fitting/Orthogonaliser.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+namespace pm
+{
+namespace
+{
+struct FaceFigures
+{
+    double cosine = 1.0; // of the non-orthogonality; 1 for boundary faces
+    double skewness = 0.0;
+};
+
+FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label f)
+{
+    FaceFigures ff;
+    const Point& cf = geom.faceCentres[f];
+    const Vector& sf = geom.faceAreas[f];
+    const Point& co = geom.cells[mesh.owner[f]].centre;
+    if (f < mesh.nInternalFaces())
+    {
+        const Point& cn = geom.cells[mesh.neighbour[f]].centre;
+        const Vector d = cn - co;
+        ff.cosine = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+        ff.skewness = faceSkewness(mesh, mesh.points, f, cf, sf, co, &cn);
+    }
+    else
+    {
+        ff.skewness = faceSkewness(mesh, mesh.points, f, cf, sf, co, nullptr);
+    }
+    return ff;
+}
+
+// Worst cosine and worst skewness over the faces of each cell in cells.
+void cellWorst(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+               const std::vector<label>& cells, std::vector<double>& worstCos,
+               std::vector<double>& worstSkew)
+{
+    tbb::parallel_for(std::size_t(0), cells.size(),
+                      [&](std::size_t i)
+                      {
+                          const label c = cells[i];
+                          double wc = 1.0, ws = 0.0;
+                          for (label f : addr.cellFaces[c])
+                          {
+                              const FaceFigures ff = faceFigures(mesh, geom, f);
+                              wc = std::min(wc, ff.cosine);
+                              ws = std::max(ws, ff.skewness);
+                          }
+                          worstCos[c] = wc;
+                          worstSkew[c] = ws;
+                      });
+}
+
+bool faceHasPoint(const PolyMesh& mesh, label f, label p)
+{
+    for (label v : mesh.face(f))
+    {
+        if (v == p) return true;
+    }
+    return false;
+}
+
+// Mean of the projections of p onto the ideal planes of its faces, as a displacement.
+// Boundary faces count only for boundary points (their ideal plane is their own).
+Vector orthogonalStep(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+                      label p, double badFaceWeight)
+{
+    const Point& x = mesh.points[p];
+    Vector sum = Vector::Zero();
+    double wSum = 0.0;
+    for (label c : addr.pointCells[p])
+    {
+        for (label f : addr.cellFaces[c])
+        {
+            if (mesh.owner[f] != c || !faceHasPoint(mesh, f, p)) continue;
+            Vector nHat;
+            if (f < mesh.nInternalFaces())
+            {
+                nHat = geom.cells[mesh.neighbour[f]].centre - geom.cells[c].centre;
+            }
+            else
+            {
+                nHat = geom.faceAreas[f];
+            }
+            const double mag = nHat.norm();
+            const double magS = geom.faceAreas[f].norm();
+            if (mag < VSMALL || magS < VSMALL) continue;
+            nHat /= mag;
+            // Faces far from orthogonal pull harder, so the worst ones improve too.
+            const double w = 1.0 + badFaceWeight * (1.0 - nHat.dot(geom.faceAreas[f]) / magS);
+            sum -= w * ((x - geom.faceCentres[f]).dot(nHat)) * nHat;
+            wSum += w;
+        }
+    }
+    return wSum > 0 ? Vector(sum / wSum) : Vector(Vector::Zero());
+}
+} // namespace
+
+OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
+                                   const std::vector<char>& fixed,
+                                   const OrthogonaliserOptions& options,
+                                   const NearestSurface* surface, FittingGeometry& geom)
+{
+    OrthogonaliserResult res;
+    const label nP = mesh.nPoints();
+    const label nC = mesh.nCells();
+    const bool slide = options.slideBoundary && surface != nullptr;
+    const double activeCos = std::cos(options.activeAngle * pi / 180.0);
+    const double allowedCos = std::cos(options.allowedWorstAngle * pi / 180.0);
+
+    std::vector<double> worstCos(nC, 1.0), worstSkew(nC, 0.0);
+    {
+        std::vector<label> all(nC);
+        for (label c = 0; c < nC; ++c) all[c] = c;
+        cellWorst(mesh, addr, geom, all, worstCos, worstSkew);
+    }
+    // Points that may move: free, and with a cell that is not orthogonal already.
+    std::vector<label> active;
+    for (label p = 0; p < nP; ++p)
+    {
+        if (!fixed.empty() && fixed[p]) continue;
+        if (addr.isBoundaryPoint[p] && !slide) continue;
+        bool bad = false;
+        for (label c : addr.pointCells[p]) bad = bad || worstCos[c] < activeCos;
+        if (bad) active.push_back(p);
+    }
+    res.nActivePoints = static_cast<label>(active.size());
+    const double minMove3 = options.minMove * options.minMove * options.minMove;
+    std::vector<char> frozen(nP, 0), undo(nP, 0);
+    std::vector<double> pointCosBefore(nP, 1.0), pointSkewBefore(nP, 0.0);
+    std::vector<Point> trial, before;
+    std::vector<label> movers, undone, changedCells;
+    std::vector<char> cellMark(nC, 0);
+    std::vector<float> stepScale(nP, 1.0f);
+    auto pointWorst = [&](label p, double& wc, double& ws)
+    {
+        wc = 1.0;
+        ws = 0.0;
+        for (label c : addr.pointCells[p])
+        {
+            wc = std::min(wc, worstCos[c]);
+            ws = std::max(ws, worstSkew[c]);
+        }
+    };
+    for (int it = 0; it < options.nIterations && !active.empty(); ++it)
+    {
+        ++res.nIterations;
+        trial = mesh.points;
+        tbb::parallel_for(std::size_t(0), active.size(),
+                          [&](std::size_t i)
+                          {
+                              const label p = active[i];
+                              if (frozen[p]) return;
+                              pointWorst(p, pointCosBefore[p], pointSkewBefore[p]);
+                              Vector step =
+                                  stepScale[p] * options.relax *
+                                  orthogonalStep(mesh, addr, geom, p, options.badFaceWeight);
+                              double volume = 0.0;
+                              for (label c : addr.pointCells[p])
+                                  volume += std::abs(geom.cells[c].volume);
+                              const double s2 = step.squaredNorm();
+                              const double m3h3 = minMove3 * volume /
+                                                  static_cast<double>(addr.pointCells[p].size());
+                              if (s2 * s2 * s2 < m3h3 * m3h3) return;
+                              if (addr.isBoundaryPoint[p])
+                              {
+                                  // Slide: drop the normal part, then back onto the surface.
+                                  Vector n = Vector::Zero();
+                                  for (label f : addr.pointBoundaryFaces[p]) n += geom.faceAreas[f];
+                                  const double mag = n.norm();
+                                  if (mag < VSMALL) return;
+                                  n /= mag;
+                                  step -= step.dot(n) * n;
+                                  const NearestHit hit = surface->nearest(mesh.points[p] + step);
+                                  if (!hit.hit()) return;
+                                  trial[p] = hit.point;
+                                  return;
+                              }
+                              trial[p] = mesh.points[p] + step;
+                          });
+        // The points that move and the cells whose figures change with them.
+        movers.clear();
+        for (label p : active)
+        {
+            if (trial[p] != mesh.points[p]) movers.push_back(p);
+        }
+        if (movers.empty()) break;
+        auto cellsAround = [&](const std::vector<label>& points, std::vector<label>& cells)
+        {
+            cells.clear();
+            for (label p : points)
+            {
+                for (label c : addr.pointCells[p])
+                {
+                    if (cellMark[c]) continue;
+                    cellMark[c] = 1;
+                    cells.push_back(c);
+                }
+            }
+            for (label c : cells) cellMark[c] = 0;
+            std::sort(cells.begin(), cells.end());
+        };
+        cellsAround(movers, changedCells);
+        before = mesh.points;
+        moveSafely(mesh, addr, trial, options.safe, geom);
+
+        // Undo, until none is left, the moves that made the worst face around a point
+        // worse than allowed; undoing one can change its neighbours' verdict, so the
+        // cells around the undone points are measured again and every mover rechecked.
+        label nUndoneNow = 0;
+        for (int round = 0; round < 8; ++round)
+        {
+            cellWorst(mesh, addr, geom, changedCells, worstCos, worstSkew);
+            tbb::parallel_for(std::size_t(0), movers.size(),
+                              [&](std::size_t i)
+                              {
+                                  const label p = movers[i];
+                                  undo[p] = 0;
+                                  if (mesh.points[p] == before[p]) return;
+                                  double wc, ws;
+                                  pointWorst(p, wc, ws);
+                                  const bool worseCos =
+                                      wc < pointCosBefore[p] - 1e-12 && wc < allowedCos;
+                                  const bool worseSkew =
+                                      ws > pointSkewBefore[p] + 1e-12 && ws > options.maxSkewness;
+                                  undo[p] = worseCos || worseSkew;
+                              });
+            undone.clear();
+            for (label p : movers)
+            {
+                if (!undo[p]) continue;
+                trial[p] = before[p];
+                // Retried with half the step; a point undone three times stays.
+                stepScale[p] *= 0.5f;
+                frozen[p] = stepScale[p] < 0.2f;
+                undone.push_back(p);
+            }
+            if (undone.empty()) break;
+            nUndoneNow += static_cast<label>(undone.size());
+            moveSafely(mesh, addr, trial, options.safe, geom);
+            cellsAround(undone, changedCells);
+        }
+        // The figures must be those of the accepted positions for the next iteration.
+        if (!undone.empty()) cellWorst(mesh, addr, geom, changedCells, worstCos, worstSkew);
+        res.nUndone += nUndoneNow;
+        label nMoved = 0;
+        for (label p : movers) nMoved += mesh.points[p] != before[p];
+        res.nMoved += nMoved;
+        // Frozen points are done for this call.
+        active.erase(
+            std::remove_if(active.begin(), active.end(), [&](label p) { return frozen[p] != 0; }),
+            active.end());
+        if (nMoved == 0) break;
+    }
+    return res;
+}
+} // namespace pm
