@@ -38,7 +38,7 @@ struct BoundaryFitterOptions
     FeatureCaptureOptions features;
     UntanglerOptions untangling;
     SmootherOptions smoothing = finalSmoothing(); // no face may get worse
-    int nOptimisationCycles = 2;                  // smoothing + untangling rounds at the end
+    int nOptimisationCycles = 1;                  // smoothing + untangling rounds at the end
     // Non-orthogonality lowered on the template (interior points) and after the cycles
     // (boundary points sliding on the surface too).
     bool orthogonalise = true;

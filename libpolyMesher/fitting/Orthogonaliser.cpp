@@ -65,40 +65,89 @@ bool faceHasPoint(const PolyMesh& mesh, label f, label p)
     return false;
 }
 
-// Mean of the projections of p onto the ideal planes of its faces, as a displacement.
-// Boundary faces count only for boundary points (their ideal plane is their own).
-Vector orthogonalStep(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
-                      label p, double badFaceWeight)
+// The faces around the points that may move and, per iteration, each one's ideal plane
+// (through its centre, normal to the line joining its cell centres; a boundary face's
+// own plane) and weight. Built once per call; a face is evaluated once per iteration,
+// not once per point on it.
+struct IdealPlanes
 {
-    const Point& x = mesh.points[p];
-    Vector sum = Vector::Zero();
-    double wSum = 0.0;
-    for (label c : addr.pointCells[p])
+    std::vector<label> faces; // ascending
+    CsrList pointSlots;       // per moving point: indices into faces
+    std::vector<Vector> normal;
+    std::vector<Point> centre;
+    std::vector<double> weight;
+
+    IdealPlanes(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<label>& points)
     {
-        for (label f : addr.cellFaces[c])
+        // Each face of a point once: from its owner cell, which holds the point too.
+        std::vector<label> pointFaces;
+        pointSlots.offsets.reserve(points.size() + 1);
+        for (label p : points)
         {
-            if (mesh.owner[f] != c || !faceHasPoint(mesh, f, p)) continue;
-            Vector nHat;
-            if (f < mesh.nInternalFaces())
+            for (label c : addr.pointCells[p])
             {
-                nHat = geom.cells[mesh.neighbour[f]].centre - geom.cells[c].centre;
+                for (label f : addr.cellFaces[c])
+                {
+                    if (mesh.owner[f] == c && faceHasPoint(mesh, f, p)) pointFaces.push_back(f);
+                }
             }
-            else
-            {
-                nHat = geom.faceAreas[f];
-            }
-            const double mag = nHat.norm();
-            const double magS = geom.faceAreas[f].norm();
-            if (mag < VSMALL || magS < VSMALL) continue;
-            nHat /= mag;
-            // Faces far from orthogonal pull harder, so the worst ones improve too.
-            const double w = 1.0 + badFaceWeight * (1.0 - nHat.dot(geom.faceAreas[f]) / magS);
-            sum -= w * ((x - geom.faceCentres[f]).dot(nHat)) * nHat;
-            wSum += w;
+            pointSlots.offsets.push_back(static_cast<label>(pointFaces.size()));
         }
+        faces = pointFaces;
+        std::sort(faces.begin(), faces.end());
+        faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+        pointSlots.list.resize(pointFaces.size());
+        for (std::size_t i = 0; i < pointFaces.size(); ++i)
+        {
+            pointSlots.list[i] = static_cast<label>(
+                std::lower_bound(faces.begin(), faces.end(), pointFaces[i]) - faces.begin());
+        }
+        normal.resize(faces.size());
+        centre.resize(faces.size());
+        weight.resize(faces.size());
     }
-    return wSum > 0 ? Vector(sum / wSum) : Vector(Vector::Zero());
-}
+
+    void update(const PolyMesh& mesh, const FittingGeometry& geom, double badFaceWeight)
+    {
+        tbb::parallel_for(std::size_t(0), faces.size(),
+                          [&](std::size_t i)
+                          {
+                              const label f = faces[i];
+                              const Vector& sf = geom.faceAreas[f];
+                              Vector n = f < mesh.nInternalFaces()
+                                             ? Vector(geom.cells[mesh.neighbour[f]].centre -
+                                                      geom.cells[mesh.owner[f]].centre)
+                                             : sf;
+                              const double mag = n.norm();
+                              const double magS = sf.norm();
+                              centre[i] = geom.faceCentres[f];
+                              if (mag < VSMALL || magS < VSMALL)
+                              {
+                                  normal[i] = Vector::Zero();
+                                  weight[i] = 0.0;
+                                  return;
+                              }
+                              n /= mag;
+                              normal[i] = n;
+                              // Faces far from orthogonal pull harder, so the worst improve too.
+                              weight[i] = 1.0 + badFaceWeight * (1.0 - n.dot(sf) / magS);
+                          });
+    }
+
+    // Mean of the projections of x (the i-th moving point) onto its faces' ideal planes,
+    // as a displacement.
+    Vector step(std::size_t i, const Point& x) const
+    {
+        Vector sum = Vector::Zero();
+        double wSum = 0.0;
+        for (label k : pointSlots[static_cast<label>(i)])
+        {
+            sum -= weight[k] * ((x - centre[k]).dot(normal[k])) * normal[k];
+            wSum += weight[k];
+        }
+        return wSum > 0 ? Vector(sum / wSum) : Vector(Vector::Zero());
+    }
+};
 } // namespace
 
 OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
@@ -147,9 +196,11 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
             ws = std::max(ws, worstSkew[c]);
         }
     };
+    IdealPlanes planes(mesh, addr, active);
     for (int it = 0; it < options.nIterations && !active.empty(); ++it)
     {
         ++res.nIterations;
+        planes.update(mesh, geom, options.badFaceWeight);
         trial = mesh.points;
         tbb::parallel_for(std::size_t(0), active.size(),
                           [&](std::size_t i)
@@ -158,8 +209,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                               if (frozen[p]) return;
                               pointWorst(p, pointCosBefore[p], pointSkewBefore[p]);
                               Vector step =
-                                  stepScale[p] * options.relax *
-                                  orthogonalStep(mesh, addr, geom, p, options.badFaceWeight);
+                                  stepScale[p] * options.relax * planes.step(i, mesh.points[p]);
                               double volume = 0.0;
                               for (label c : addr.pointCells[p])
                                   volume += std::abs(geom.cells[c].volume);
@@ -251,10 +301,6 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         label nMoved = 0;
         for (label p : movers) nMoved += mesh.points[p] != before[p];
         res.nMoved += nMoved;
-        // Frozen points are done for this call.
-        active.erase(
-            std::remove_if(active.begin(), active.end(), [&](label p) { return frozen[p] != 0; }),
-            active.end());
         if (nMoved == 0) break;
     }
     return res;

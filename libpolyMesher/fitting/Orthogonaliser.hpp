@@ -22,7 +22,7 @@ namespace pm
 {
 struct OrthogonaliserOptions
 {
-    int nIterations = 12;
+    int nIterations = 8;
     // Over-relaxed: the guard undoes the few overshoots, and it converges in half the
     // iterations of 0.7 (measured on the cut cube).
     double relax = 1.3;
