@@ -5,7 +5,8 @@
 
 CASE is a case directory holding system/meshDict and the surface it names (for example
 ../shared/cases/elbow_90degree). For each case: polyMesher meshes it with its meshDict
-as given; snappyHexMesh (castellate + snap, no layers) meshes the same surface from a
+as given, less its boundaryLayers (snappy makes none either; --layers keeps them);
+snappyHexMesh (castellate + snap, no layers) meshes the same surface from a
 uniform background mesh whose cell size is tuned (at most three runs) to give about the
 same number of cells; OpenFOAM's checkMesh judges both. Prints one table: cells, wall
 time, peak memory, max/avg non-orthogonality, max skewness, verdict, and the ratios.
@@ -81,7 +82,21 @@ def surface_of(case):
     return os.path.join(case, m.group(1))
 
 
-def run_polymesher(case, work, threads):
+def without_block(text, keyword):
+    """text less the dictionary `keyword { ... }` (braces matched), if it is there."""
+    m = re.search(r"(^|\s)" + keyword + r"\s*\{", text)
+    if not m:
+        return text
+    depth, i = 0, m.end() - 1
+    while i < len(text):
+        depth += {"{": 1, "}": -1}.get(text[i], 0)
+        i += 1
+        if depth == 0:
+            break
+    return text[:m.start()] + "\n" + text[i:]
+
+
+def run_polymesher(case, work, threads, layers):
     d = os.path.join(work, "polyMesher")
     shutil.rmtree(d, ignore_errors=True)
     shutil.copytree(case, d)
@@ -89,6 +104,12 @@ def run_polymesher(case, work, threads):
     for root, dirs, files in os.walk(d):
         for x in dirs + files:
             os.chmod(os.path.join(root, x), 0o755)
+    if not layers:
+        md = os.path.join(d, "system", "meshDict")
+        with open(md) as f:
+            text = f.read()
+        with open(md, "w") as f:
+            f.write(without_block(text, "boundaryLayers"))
     seconds, kib, _ = run_timed([os.path.join(BIN, "polyMesher"), "-case", d, "-threads", str(threads)],
                                 d, os.path.join(d, "log.polyMesher"))
     q = of_checkmesh(d)
@@ -209,13 +230,15 @@ def main():
     ap.add_argument("cases", nargs="+")
     ap.add_argument("--work", default=os.path.join(ROOT, "bench", "results", "snappy"))
     ap.add_argument("--threads", type=int, default=os.cpu_count())
+    ap.add_argument("--layers", action="store_true",
+                    help="keep the meshDict's boundaryLayers for polyMesher")
     args = ap.parse_args()
     rows = []
     for case in args.cases:
         name = os.path.basename(os.path.normpath(case))
         work = os.path.join(args.work, name)
         os.makedirs(work, exist_ok=True)
-        pm = run_polymesher(case, work, args.threads)
+        pm = run_polymesher(case, work, args.threads, args.layers)
         sn = run_snappy(case, work, pm["cells"] or 1, args.threads)
         rows.append((name, pm, sn))
         print(f"{name}: polyMesher {pm}\n{name}: snappyHexMesh {sn}", file=sys.stderr)

@@ -180,12 +180,18 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     }
     res.nActivePoints = static_cast<label>(active.size());
     const double minMove3 = options.minMove * options.minMove * options.minMove;
-    std::vector<char> frozen(nP, 0), undo(nP, 0);
-    std::vector<double> pointCosBefore(nP, 1.0), pointSkewBefore(nP, 0.0);
-    std::vector<Point> trial, before;
-    std::vector<label> movers, undone, changedCells;
+    // Per moving point (index into active), not per mesh point: the fitting's memory
+    // peak is here on large meshes.
+    struct PointState
+    {
+        double cosBefore = 1.0, skewBefore = 0.0; // worst around it before this iteration
+        float stepScale = 1.0f;                   // halved at every undo
+        char frozen = 0, undo = 0;
+    };
+    std::vector<PointState> state(active.size());
+    std::vector<Point> trial, moverBefore;
+    std::vector<label> movers, undone, undonePoints, changedCells;
     std::vector<char> cellMark(nC, 0);
-    std::vector<float> stepScale(nP, 1.0f);
     auto pointWorst = [&](label p, double& wc, double& ws)
     {
         wc = 1.0;
@@ -196,20 +202,36 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
             ws = std::max(ws, worstSkew[c]);
         }
     };
+    auto cellsAround = [&](const std::vector<label>& points, std::vector<label>& cells)
+    {
+        cells.clear();
+        for (label p : points)
+        {
+            for (label c : addr.pointCells[p])
+            {
+                if (cellMark[c]) continue;
+                cellMark[c] = 1;
+                cells.push_back(c);
+            }
+        }
+        for (label c : cells) cellMark[c] = 0;
+        std::sort(cells.begin(), cells.end());
+    };
     IdealPlanes planes(mesh, addr, active);
+    trial = mesh.points;
     for (int it = 0; it < options.nIterations && !active.empty(); ++it)
     {
         ++res.nIterations;
         planes.update(mesh, geom, options.badFaceWeight);
-        trial = mesh.points;
         tbb::parallel_for(std::size_t(0), active.size(),
                           [&](std::size_t i)
                           {
                               const label p = active[i];
-                              if (frozen[p]) return;
-                              pointWorst(p, pointCosBefore[p], pointSkewBefore[p]);
+                              PointState& st = state[i];
+                              if (st.frozen) return;
+                              pointWorst(p, st.cosBefore, st.skewBefore);
                               Vector step =
-                                  stepScale[p] * options.relax * planes.step(i, mesh.points[p]);
+                                  st.stepScale * options.relax * planes.step(i, mesh.points[p]);
                               double volume = 0.0;
                               for (label c : addr.pointCells[p])
                                   volume += std::abs(geom.cells[c].volume);
@@ -233,30 +255,20 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                               }
                               trial[p] = mesh.points[p] + step;
                           });
-        // The points that move and the cells whose figures change with them.
+        // The points that move (indices into active) and the cells that change with them.
         movers.clear();
-        for (label p : active)
+        undonePoints.clear();
+        moverBefore.clear();
+        for (std::size_t i = 0; i < active.size(); ++i)
         {
-            if (trial[p] != mesh.points[p]) movers.push_back(p);
+            const label p = active[i];
+            if (trial[p] == mesh.points[p]) continue;
+            movers.push_back(static_cast<label>(i));
+            moverBefore.push_back(mesh.points[p]);
+            undonePoints.push_back(p); // the movers' points, for cellsAround
         }
         if (movers.empty()) break;
-        auto cellsAround = [&](const std::vector<label>& points, std::vector<label>& cells)
-        {
-            cells.clear();
-            for (label p : points)
-            {
-                for (label c : addr.pointCells[p])
-                {
-                    if (cellMark[c]) continue;
-                    cellMark[c] = 1;
-                    cells.push_back(c);
-                }
-            }
-            for (label c : cells) cellMark[c] = 0;
-            std::sort(cells.begin(), cells.end());
-        };
-        cellsAround(movers, changedCells);
-        before = mesh.points;
+        cellsAround(undonePoints, changedCells);
         moveSafely(mesh, addr, trial, options.safe, geom);
 
         // Undo, until none is left, the moves that made the worst face around a point
@@ -267,27 +279,31 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         {
             cellWorst(mesh, addr, geom, changedCells, worstCos, worstSkew);
             tbb::parallel_for(std::size_t(0), movers.size(),
-                              [&](std::size_t i)
+                              [&](std::size_t k)
                               {
-                                  const label p = movers[i];
-                                  undo[p] = 0;
-                                  if (mesh.points[p] == before[p]) return;
+                                  const label i = movers[k];
+                                  const label p = active[i];
+                                  PointState& st = state[i];
+                                  st.undo = 0;
+                                  if (mesh.points[p] == moverBefore[k]) return;
                                   double wc, ws;
                                   pointWorst(p, wc, ws);
                                   const bool worseCos =
-                                      wc < pointCosBefore[p] - 1e-12 && wc < allowedCos;
+                                      wc < st.cosBefore - 1e-12 && wc < allowedCos;
                                   const bool worseSkew =
-                                      ws > pointSkewBefore[p] + 1e-12 && ws > options.maxSkewness;
-                                  undo[p] = worseCos || worseSkew;
+                                      ws > st.skewBefore + 1e-12 && ws > options.maxSkewness;
+                                  st.undo = worseCos || worseSkew;
                               });
             undone.clear();
-            for (label p : movers)
+            for (std::size_t k = 0; k < movers.size(); ++k)
             {
-                if (!undo[p]) continue;
-                trial[p] = before[p];
+                PointState& st = state[movers[k]];
+                if (!st.undo) continue;
+                const label p = active[movers[k]];
+                trial[p] = moverBefore[k];
                 // Retried with half the step; a point undone three times stays.
-                stepScale[p] *= 0.5f;
-                frozen[p] = stepScale[p] < 0.2f;
+                st.stepScale *= 0.5f;
+                st.frozen = st.stepScale < 0.2f;
                 undone.push_back(p);
             }
             if (undone.empty()) break;
@@ -299,7 +315,8 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         if (!undone.empty()) cellWorst(mesh, addr, geom, changedCells, worstCos, worstSkew);
         res.nUndone += nUndoneNow;
         label nMoved = 0;
-        for (label p : movers) nMoved += mesh.points[p] != before[p];
+        for (std::size_t k = 0; k < movers.size(); ++k)
+            nMoved += mesh.points[active[movers[k]]] != moverBefore[k];
         res.nMoved += nMoved;
         if (nMoved == 0) break;
     }
