@@ -515,7 +515,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         std::vector<char> badCell;
         bool rebuild = false;
         constexpr double maxSkewness = 3.5; // checkMesh fails above 4
-        const double cosMaxNonOrth = std::cos(65.0 * 3.14159265358979 / 180.0);
+        const double cosMaxNonOrth = std::cos(settings.maxNonOrthogonality * pi / 180.0);
         for (int round = 0;; ++round)
         {
             placePoints();

@@ -38,6 +38,8 @@ struct BoundaryLayerSettings
     // Total thickness of the stack as a fraction of the local boundary face size.
     double thicknessFraction = 0.3;
     int maxShrinkRounds = 8;
+    // Prisms, and the faces behind the layer, may not exceed this (meshQualitySettings).
+    double maxNonOrthogonality = 65.0;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
 

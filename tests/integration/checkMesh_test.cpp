@@ -56,7 +56,11 @@ bool haveOpenFOAM()
 
 std::string quote(const fs::path& p)
 {
-    return "'" + p.string() + "'";
+    // Appended, not "'" + s + "'": GCC 12 warns falsely (-Wrestrict) on that form.
+    std::string q(1, '\'');
+    q.append(p.string());
+    q.push_back('\'');
+    return q;
 }
 
 void writeFile(const fs::path& p, const std::string& text)

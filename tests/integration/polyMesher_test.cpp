@@ -103,10 +103,17 @@ void meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
     const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + caseDir.string()));
     EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
     const double maxNonOrth = figure(check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)");
+    const double avgNonOrth =
+        figure(check.output, "Mesh non-orthogonality Max: [0-9.eE+-]+ average: ([0-9.eE+-]+)");
     const double maxSkew = figure(check.output, "Max skewness = ([0-9.eE+-]+)");
-    std::cout << "    " << caseDir.filename().string() << ": max non-orthogonality " << maxNonOrth
-              << ", max skewness " << maxSkew << std::endl;
+    std::cout << "    " << caseDir.filename().string() << ": max / average non-orthogonality "
+              << maxNonOrth << " / " << avgNonOrth << ", max skewness " << maxSkew << std::endl;
+    // Issue 6's acceptance bounds; the average is what the orthogonaliser brought from
+    // 8.4..11.4 down to 3..8 (with layers) on the shared cases.
     EXPECT_LT(maxNonOrth, 70.0);
+    EXPECT_LT(maxSkew, 4.0);
+    EXPECT_GE(avgNonOrth, 0.0) << "no average non-orthogonality in the checkMesh log";
+    EXPECT_LT(avgNonOrth, 9.0);
 }
 
 fs::path generatedTutorial(const std::string& tutorial)

@@ -10,6 +10,7 @@
 #include "core/Log.hpp"
 #include "fitting/BoundaryFitter.hpp"
 #include "mesh/PolyMeshIO.hpp"
+#include "quality/MeshQualityLimits.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
 
@@ -47,6 +48,9 @@ int main(int argc, char** argv)
             pm::BoundaryFitterOptions options;
             options.captureFeatures = !a.found("noFeatures");
             options.features.featureAngle = a.optionScalar("featureAngle", 45.0);
+            const pm::MeshQualityLimits limits = pm::readMeshQualityLimits(meshDict);
+            options.guard.maxNonOrtho = limits.maxNonOrthogonality;
+            options.guard.maxSkewness = limits.maxSkewness;
             const pm::Dictionary* rename = meshDict.findDict("renameBoundary");
             pm::fitBoundary(mesh, nearest, options, rename);
 

@@ -11,6 +11,7 @@
 #include "layers/BoundaryLayers.hpp"
 #include "mesh/PolyMeshIO.hpp"
 #include "mesh/SymmetryPlanes.hpp"
+#include "quality/MeshQualityLimits.hpp"
 #include "workflow/MeshVerdict.hpp"
 
 namespace fs = std::filesystem;
@@ -34,8 +35,9 @@ int main(int argc, char** argv)
             if (!layerDict) pm::fatal(dictFile.string() + ": no boundaryLayers dictionary");
             const fs::path polyMeshDir = caseDir / "constant" / "polyMesh";
             const pm::PolyMesh mesh = pm::readPolyMesh(polyMeshDir);
-            const pm::BoundaryLayerSettings settings =
+            pm::BoundaryLayerSettings settings =
                 pm::readBoundaryLayerSettings(*layerDict, mesh.patches);
+            settings.maxNonOrthogonality = pm::readMeshQualityLimits(meshDict).maxNonOrthogonality;
             for (std::size_t p = 0; p < mesh.patches.size(); ++p)
             {
                 pm::info() << "    patch " << mesh.patches[p].name << ": "
