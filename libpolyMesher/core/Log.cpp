@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 #include <sstream>
@@ -23,14 +23,47 @@ protected:
 
 NullBuffer nullBuffer;
 std::ostream nullStream(&nullBuffer);
+
+// Writes through to std::cout's buffer and flushes it at every end of line, so a log
+// piped to a file or to tee shows each line when it is written (OpenFOAM's Info does
+// the same), not when a 4 KiB buffer fills.
+class LineFlushBuffer : public std::streambuf
+{
+protected:
+    int overflow(int c) override
+    {
+        if (c == traits_type::eof()) return traits_type::not_eof(c);
+        std::streambuf* out = std::cout.rdbuf();
+        const int r = out->sputc(static_cast<char>(c));
+        if (c == '\n') out->pubsync();
+        return r;
+    }
+    std::streamsize xsputn(const char* s, std::streamsize n) override
+    {
+        std::streambuf* out = std::cout.rdbuf();
+        const std::streamsize r = out->sputn(s, n);
+        if (std::char_traits<char>::find(s, static_cast<std::size_t>(n), '\n')) out->pubsync();
+        return r;
+    }
+    int sync() override { return std::cout.rdbuf()->pubsync(); }
+};
+
+LineFlushBuffer lineFlushBuffer;
+std::ostream infoStream(&lineFlushBuffer);
 bool quietInfo = false;
 std::atomic<std::int64_t> nWarnings{0};
 std::mutex outputMutex;
 } // namespace
 
-std::ostream& info() { return quietInfo ? nullStream : std::cout; }
+std::ostream& info()
+{
+    return quietInfo ? nullStream : infoStream;
+}
 
-void setInfoQuiet(bool quiet) { quietInfo = quiet; }
+void setInfoQuiet(bool quiet)
+{
+    quietInfo = quiet;
+}
 
 void warning(const std::string& message)
 {
@@ -40,7 +73,10 @@ void warning(const std::string& message)
     std::cerr << "--> polyMesher Warning : " << message << '\n';
 }
 
-std::int64_t warningCount() { return nWarnings.load(); }
+std::int64_t warningCount()
+{
+    return nWarnings.load();
+}
 
 void restartWithHugePages(char** argv)
 {

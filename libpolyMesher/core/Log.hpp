@@ -10,7 +10,8 @@
 
 namespace pm
 {
-// The report stream (stdout). Utilities may silence it with setInfoQuiet(true).
+// The report stream: stdout, flushed at every end of line. Utilities may silence it
+// with setInfoQuiet(true).
 std::ostream& info();
 void setInfoQuiet(bool quiet);
 

@@ -1,6 +1,9 @@
 // Log: formatBytes, Progress, warnings and FatalError's what().
 #include <gtest/gtest.h>
 
+#include <iostream>
+#include <sstream>
+
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 
@@ -66,6 +69,40 @@ TEST(Log, QuietInfo)
     setInfoQuiet(false);
     info() << "shown";
     EXPECT_EQ(testing::internal::GetCapturedStdout(), "shown");
+}
+
+namespace
+{
+// Records what reaches it and how often it is flushed.
+class SyncCounter : public std::stringbuf
+{
+public:
+    int nSyncs = 0;
+
+protected:
+    int sync() override
+    {
+        ++nSyncs;
+        return std::stringbuf::sync();
+    }
+};
+} // namespace
+
+TEST(Log, InfoFlushesAtEveryEndOfLine)
+{
+    SyncCounter sink;
+    std::streambuf* saved = std::cout.rdbuf(&sink);
+    info() << "first line\n";
+    const int afterFirst = sink.nSyncs;
+    info() << "no end yet" << 42;
+    const int afterPartial = sink.nSyncs;
+    info() << '\n';
+    const int afterSecond = sink.nSyncs;
+    std::cout.rdbuf(saved);
+    EXPECT_EQ(sink.str(), "first line\nno end yet42\n");
+    EXPECT_EQ(afterFirst, 1);
+    EXPECT_EQ(afterPartial, 1);
+    EXPECT_EQ(afterSecond, 2);
 }
 
 TEST(Error, WhatNamesFileAndLine)
