@@ -62,28 +62,12 @@ struct NewFace
     label owner, neighbour, patch, seq, vStart, vCount;
 };
 
-// OpenFOAM's face skewness (primitiveMeshCheck): the offset of the face centre from the
-// line between the cell centres (for a boundary face, from the normal through the cell
-// centre), over the face's extent in that direction.
-double faceSkewness(const PolyMesh& m, label f, const Point& fc, const Vector& area,
-                    const Point& ownCentre, const Point* neiCentre)
+// OpenFOAM's face skewness (quality/MeshGeometry), internal or boundary face.
+double skewnessOf(const PolyMesh& m, label f, const Point& fc, const Vector& area,
+                  const Point& ownCentre, const Point* neiCentre)
 {
-    const Vector cpf = fc - ownCentre;
-    Vector d;
-    if (neiCentre)
-    {
-        d = *neiCentre - ownCentre;
-    }
-    else
-    {
-        const Vector n = area / (area.norm() + VSMALL);
-        d = n * n.dot(cpf);
-    }
-    const Vector sv = cpf - (area.dot(cpf) / (area.dot(d) + 1e-150)) * d;
-    const Vector svHat = sv / (sv.norm() + 1e-150);
-    double fd = 0.2 * d.norm() + 1e-150;
-    for (label v : m.face(f)) fd = std::max(fd, std::abs(svHat.dot(m.points[v] - fc)));
-    return sv.norm() / fd;
+    return neiCentre ? faceSkewness(m, f, fc, area, ownCentre, *neiCentre)
+                     : boundaryFaceSkewness(m, f, fc, area, ownCentre);
 }
 } // namespace
 
@@ -551,8 +535,8 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                             for (label v : out.face(f)) moved = moved || (v < nP && rank[v] >= 0);
                             if (moved)
                             {
-                                bool bad = faceSkewness(out, f, fc, a, cellCentres[own],
-                                                        internal ? &cellCentres[nei] : nullptr) >
+                                bool bad = skewnessOf(out, f, fc, a, cellCentres[own],
+                                                      internal ? &cellCentres[nei] : nullptr) >
                                            maxSkewness;
                                 if (internal)
                                 {
@@ -570,9 +554,8 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                         {
                             // checkMesh's skewness of a prism's face; a bad
                             // one marks the prism(s) bad.
-                            const double skew =
-                                faceSkewness(out, f, fc, a, cellCentres[own],
-                                             internal ? &cellCentres[nei] : nullptr);
+                            const double skew = skewnessOf(out, f, fc, a, cellCentres[own],
+                                                           internal ? &cellCentres[nei] : nullptr);
                             bool bad = skew > maxSkewness;
                             if (internal)
                             {

@@ -1,5 +1,7 @@
 #include "quality/MeshGeometry.hpp"
 
+#include <algorithm>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -132,5 +134,31 @@ MeshGeometry computeMeshGeometry(const PolyMesh& mesh, const CellFaceAddressing&
     computeFaceGeometry(mesh, g.faceCentres, g.faceAreas);
     computeCellGeometry(mesh, cells, g.faceCentres, g.faceAreas, g.cellCentres, g.cellVolumes);
     return g;
+}
+namespace
+{
+scalar skewnessAlong(const PolyMesh& mesh, label f, const Point& fc, const Vector& sf,
+                     const Vector& cpf, const Vector& d, scalar minExtent)
+{
+    const Vector sv = cpf - (dotOf(sf, cpf) / (dotOf(sf, d) + ROOTVSMALL)) * d;
+    const Vector svHat = sv / (magOf(sv) + ROOTVSMALL);
+    scalar fd = minExtent * magOf(d) + ROOTVSMALL;
+    for (label v : mesh.face(f)) fd = std::max(fd, std::abs(dotOf(svHat, mesh.points[v] - fc)));
+    return magOf(sv) / fd;
+}
+} // namespace
+
+scalar faceSkewness(const PolyMesh& mesh, label f, const Point& fc, const Vector& sf,
+                    const Point& ownerCentre, const Point& neighbourCentre)
+{
+    return skewnessAlong(mesh, f, fc, sf, fc - ownerCentre, neighbourCentre - ownerCentre, 0.2);
+}
+
+scalar boundaryFaceSkewness(const PolyMesh& mesh, label f, const Point& fc, const Vector& sf,
+                            const Point& ownerCentre)
+{
+    const Vector cpf = fc - ownerCentre;
+    const Vector normal = sf / (magOf(sf) + ROOTVSMALL);
+    return skewnessAlong(mesh, f, fc, sf, cpf, normal * dotOf(normal, cpf), 0.4);
 }
 } // namespace pm

@@ -68,4 +68,13 @@ void computeCellGeometry(const PolyMesh& mesh, const CellFaceAddressing& cells,
                          std::vector<scalar>& cellVolumes);
 
 MeshGeometry computeMeshGeometry(const PolyMesh& mesh, const CellFaceAddressing& cells);
+
+// OpenFOAM v1912's skewness of face f (centre fc, area vector sf): the distance of the
+// face centre from the line joining the cell centres, over the face's extent in that
+// direction (at least 0.2 |d|). For a boundary face the line is the face normal through
+// the owner centre (at least 0.4 |d|).
+scalar faceSkewness(const PolyMesh& mesh, label f, const Point& fc, const Vector& sf,
+                    const Point& ownerCentre, const Point& neighbourCentre);
+scalar boundaryFaceSkewness(const PolyMesh& mesh, label f, const Point& fc, const Vector& sf,
+                            const Point& ownerCentre);
 } // namespace pm

@@ -1414,28 +1414,11 @@ private:
 
     scalar faceSkew(label f, const Point& ownCc, const Point& neiCc) const
     {
-        const Vector Cpf = fc_[f] - ownCc;
-        const Vector d = neiCc - ownCc;
-        const Vector& S = fa_[f];
-        const Vector sv = Cpf - (dotOf(S, Cpf) / (dotOf(S, d) + ROOTVSMALL)) * d;
-        const Vector svHat = sv / (magOf(sv) + ROOTVSMALL);
-        scalar fd = 0.2 * magOf(d) + ROOTVSMALL;
-        for (label v : mesh_.face(f))
-            fd = std::max(fd, std::abs(dotOf(svHat, mesh_.points[v] - fc_[f])));
-        return magOf(sv) / fd;
+        return faceSkewness(mesh_, f, fc_[f], fa_[f], ownCc, neiCc);
     }
     scalar boundaryFaceSkew(label f, const Point& ownCc) const
     {
-        const Vector Cpf = fc_[f] - ownCc;
-        const Vector& S = fa_[f];
-        const Vector normal = S / (magOf(S) + ROOTVSMALL);
-        const Vector d = normal * dotOf(normal, Cpf);
-        const Vector sv = Cpf - (dotOf(S, Cpf) / (dotOf(S, d) + ROOTVSMALL)) * d;
-        const Vector svHat = sv / (magOf(sv) + ROOTVSMALL);
-        scalar fd = 0.4 * magOf(d) + ROOTVSMALL;
-        for (label v : mesh_.face(f))
-            fd = std::max(fd, std::abs(dotOf(svHat, mesh_.points[v] - fc_[f])));
-        return magOf(sv) / fd;
+        return boundaryFaceSkewness(mesh_, f, fc_[f], fa_[f], ownCc);
     }
 
     void skewness()
