@@ -54,6 +54,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         if (!options.guardQuality) return;
         const QualityGuardResult g = guardQuality(mesh, addr, stageStart, options.guard, geom);
         nStageBlended += g.nBlendedPoints;
+        std::vector<Point>().swap(stageStart); // not needed until the next stage
     };
     auto runOrthogonaliser = [&](const char* step, bool slideBoundary)
     {
@@ -68,7 +69,10 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         logStep(step, mesh, addr, geom, t);
     };
     // The template is valid and of good quality: the quality guard falls back on it.
-    const std::vector<Point> reference = mesh.points;
+    std::vector<Point> ownReference;
+    if (!options.templatePoints) ownReference = mesh.points;
+    const std::vector<Point>& reference =
+        options.templatePoints ? *options.templatePoints : ownReference;
 
     t.reset();
     ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection, geom);

@@ -46,6 +46,9 @@ struct BoundaryFitterOptions
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;
+    // The point positions before fitting, if the caller keeps them anyway (must stay
+    // unchanged during the call); else fitBoundary keeps its own copy.
+    const std::vector<Point>* templatePoints = nullptr;
 };
 
 struct BoundaryFitterResult

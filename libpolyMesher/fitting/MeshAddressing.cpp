@@ -8,31 +8,37 @@ namespace pm
 {
 namespace
 {
-// Counting-sort pairs (row, value) into a CSR list, then sort and deduplicate each row.
-// The result does not depend on the order pairs were added in.
-void buildCsr(label nRows, const std::vector<std::pair<label, label>>& pairs, CsrList& out)
+// Builds a CSR list from the (row, value) pairs forEachPair(emit) emits, by a counting
+// sort in two passes over them (no list of pairs is kept), then sorts and deduplicates
+// each row. The result does not depend on the order the pairs come in.
+template <class ForEachPair>
+void buildCsr(label nRows, const ForEachPair& forEachPair, CsrList& out)
 {
-    std::vector<label> counts(nRows + 1, 0);
-    for (const auto& pr : pairs) ++counts[pr.first + 1];
-    for (label r = 0; r < nRows; ++r) counts[r + 1] += counts[r];
-    std::vector<label> raw(pairs.size());
-    std::vector<label> fill(counts.begin(), counts.end() - 1);
-    for (const auto& pr : pairs) raw[fill[pr.first]++] = pr.second;
+    std::vector<label> next(nRows + 1, 0);
+    forEachPair([&](label r, label) { ++next[r + 1]; });
+    for (label r = 0; r < nRows; ++r) next[r + 1] += next[r];
+    std::vector<label> raw(next[nRows]);
+    // next[r] runs from the start of row r to its end, which is the start of row r + 1.
+    forEachPair([&](label r, label v) { raw[next[r]++] = v; });
+    for (label r = nRows; r > 0; --r) next[r] = next[r - 1];
+    next[0] = 0;
     std::vector<label> uniqueCount(nRows, 0);
     tbb::parallel_for(label(0), nRows,
                       [&](label r)
                       {
-                          auto b = raw.begin() + counts[r];
-                          auto e = raw.begin() + counts[r + 1];
+                          auto b = raw.begin() + next[r];
+                          auto e = raw.begin() + next[r + 1];
                           std::sort(b, e);
                           uniqueCount[r] = static_cast<label>(std::unique(b, e) - b);
                       });
     out.offsets.assign(nRows + 1, 0);
     for (label r = 0; r < nRows; ++r) out.offsets[r + 1] = out.offsets[r] + uniqueCount[r];
+    uniqueCount = std::vector<label>();
     out.list.resize(out.offsets[nRows]);
     tbb::parallel_for(label(0), nRows,
-                      [&](label r) {
-                          std::copy_n(raw.begin() + counts[r], uniqueCount[r],
+                      [&](label r)
+                      {
+                          std::copy_n(raw.begin() + next[r], out.offsets[r + 1] - out.offsets[r],
                                       out.list.begin() + out.offsets[r]);
                       });
 }
@@ -45,61 +51,63 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
     const label nF = mesh.nFaces();
     const label nI = mesh.nInternalFaces();
 
-    std::vector<std::pair<label, label>> pairs;
-    pairs.reserve(mesh.faceVertices.size() * 2);
-    for (label f = 0; f < nF; ++f)
-    {
-        for (label v : mesh.face(f))
+    buildCsr(
+        nP,
+        [&](const auto& emit)
         {
-            pairs.emplace_back(v, mesh.owner[f]);
-            if (f < nI) pairs.emplace_back(v, mesh.neighbour[f]);
-        }
-    }
-    buildCsr(nP, pairs, pointCells);
+            for (label f = 0; f < nF; ++f)
+            {
+                for (label v : mesh.face(f))
+                {
+                    emit(v, mesh.owner[f]);
+                    if (f < nI) emit(v, mesh.neighbour[f]);
+                }
+            }
+        },
+        pointCells);
 
-    pairs.clear();
-    for (label f = 0; f < nF; ++f)
+    // Both directions of every face edge, over the faces in [fBegin, fEnd).
+    auto edgePairs = [&](label fBegin, label fEnd)
     {
-        auto fv = mesh.face(f);
-        const std::size_t n = fv.size();
-        for (std::size_t i = 0; i < n; ++i)
+        return [&mesh, fBegin, fEnd](const auto& emit)
         {
-            const label a = fv[i];
-            const label b = fv[(i + 1) % n];
-            pairs.emplace_back(a, b);
-            pairs.emplace_back(b, a);
-        }
-    }
-    buildCsr(nP, pairs, pointPoints);
+            for (label f = fBegin; f < fEnd; ++f)
+            {
+                auto fv = mesh.face(f);
+                const std::size_t n = fv.size();
+                for (std::size_t i = 0; i < n; ++i)
+                {
+                    const label a = fv[i];
+                    const label b = fv[i + 1 == n ? 0 : i + 1];
+                    emit(a, b);
+                    emit(b, a);
+                }
+            }
+        };
+    };
+    buildCsr(nP, edgePairs(0, nF), pointPoints);
 
-    pairs.clear();
     isBoundaryPoint.assign(nP, 0);
-    for (label f = nI; f < nF; ++f)
-    {
-        for (label v : mesh.face(f))
+    buildCsr(
+        nP,
+        [&](const auto& emit)
         {
-            pairs.emplace_back(v, f);
-            isBoundaryPoint[v] = 1;
-        }
-    }
-    buildCsr(nP, pairs, pointBoundaryFaces);
+            for (label f = nI; f < nF; ++f)
+            {
+                for (label v : mesh.face(f)) emit(v, f);
+            }
+        },
+        pointBoundaryFaces);
+    buildCsr(nP, edgePairs(nI, nF), boundaryPointPoints);
 
-    pairs.clear();
-    for (label f = nI; f < nF; ++f)
+    label nBoundaryPoints = 0;
+    for (label p = 0; p < nP; ++p)
     {
-        auto fv = mesh.face(f);
-        const std::size_t n = fv.size();
-        for (std::size_t i = 0; i < n; ++i)
-        {
-            const label a = fv[i];
-            const label b = fv[(i + 1) % n];
-            pairs.emplace_back(a, b);
-            pairs.emplace_back(b, a);
-        }
+        isBoundaryPoint[p] = pointBoundaryFaces.offsets[p + 1] > pointBoundaryFaces.offsets[p];
+        nBoundaryPoints += isBoundaryPoint[p];
     }
-    buildCsr(nP, pairs, boundaryPointPoints);
-
     boundaryPoints.clear();
+    boundaryPoints.reserve(nBoundaryPoints);
     for (label p = 0; p < nP; ++p)
     {
         if (isBoundaryPoint[p]) boundaryPoints.push_back(p);

@@ -214,6 +214,8 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                           });
         if (!layers.empty()) carryDisplacement(mesh, addr, fixed, layers, layerOf, trial);
         moveSafely(mesh, addr, trial, options.safe, geom);
+        // Not held while the smoother makes its own trial positions.
+        std::vector<Point>().swap(trial);
         lap(tMoves);
         if (so.nIterations > 0) smoothMesh(mesh, addr, fixed, so, nullptr, geom);
         lap(tSmooth);

@@ -93,16 +93,20 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     // Only the faces of cells with a point away from its reference position can differ
     // from the reference (and so fail); every other face is its reference shape, and
     // stays so while points are blended back.
-    std::vector<char> candidateCell(nC, 0), candidateFace(nF, 0);
+    // Figures of candidates are kept in lists by candidate index (cellSlot, or a binary
+    // search in cFaces), so a guard over a small region needs little memory.
+    std::vector<label> cellSlot(nC, noLabel);
+    std::vector<char> candidateFace(nF, 0);
     for (label p = 0; p < nP; ++p)
     {
         if (mesh.points[p] == reference[p]) continue;
-        for (label c : addr.pointCells[p]) candidateCell[c] = 1;
+        for (label c : addr.pointCells[p]) cellSlot[c] = 0;
     }
     std::vector<label> cCells, cFaces;
     for (label c = 0; c < nC; ++c)
     {
-        if (!candidateCell[c]) continue;
+        if (cellSlot[c] == noLabel) continue;
+        cellSlot[c] = static_cast<label>(cCells.size());
         cCells.push_back(c);
         for (label f : addr.cellFaces[c]) candidateFace[f] = 1;
     }
@@ -110,40 +114,33 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     {
         if (candidateFace[f]) cFaces.push_back(f);
     }
-    std::vector<FaceFigures> refFig(nF);
+    std::vector<FaceFigures> refFig(cFaces.size());
     std::vector<char> bad(nF, 0);
     {
-        // Reference geometry of the candidate faces and cells; other cells are the same
-        // in both.
-        std::vector<Point> refCentre(nF);
-        std::vector<Vector> refArea(nF);
-        std::vector<CellFigures> refCell(nC);
-        tbb::parallel_for(std::size_t(0), cFaces.size(),
-                          [&](std::size_t i)
-                          {
-                              const label f = cFaces[i];
-                              faceCentreAndArea(reference, mesh.face(f), refCentre[f], refArea[f]);
-                          });
+        // Reference shape of the candidate cells, their face figures computed per cell
+        // (not kept for the whole mesh); other cells are the same in both.
+        std::vector<CellFigures> refCell(cCells.size());
         tbb::parallel_for(std::size_t(0), cCells.size(),
                           [&](std::size_t i)
                           {
                               const label c = cCells[i];
-                              refCell[c] =
-                                  cellShapeFromFaces(mesh, addr, reference, refCentre, refArea, c);
+                              refCell[i] = cellShape(mesh, addr, reference, c);
                           });
         auto refShape = [&](label c) -> const CellFigures&
-        { return candidateCell[c] ? refCell[c] : geom.cells[c]; };
+        { return cellSlot[c] != noLabel ? refCell[cellSlot[c]] : geom.cells[c]; };
         tbb::parallel_for(std::size_t(0), cFaces.size(),
                           [&](std::size_t i)
                           {
                               const label f = cFaces[i];
                               const bool internal = f < mesh.nInternalFaces();
-                              refFig[f] =
-                                  faceFigures(mesh, reference, f, refCentre[f], refArea[f],
-                                              refShape(mesh.owner[f]),
-                                              internal ? &refShape(mesh.neighbour[f]) : nullptr);
+                              Point refCentre;
+                              Vector refArea;
+                              faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
+                              refFig[i] = faceFigures(
+                                  mesh, reference, f, refCentre, refArea, refShape(mesh.owner[f]),
+                                  internal ? &refShape(mesh.neighbour[f]) : nullptr);
                               bad[f] = failsBound(faceFigures(mesh, mesh.points, geom, f),
-                                                  refFig[f], cosBound, options.maxSkewness);
+                                                  refFig[i], cosBound, options.maxSkewness);
                           });
     }
     std::vector<label> badFaces;
@@ -154,8 +151,12 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     res.nBadFacesBefore = static_cast<label>(badFaces.size());
     if (badFaces.empty()) return res;
 
-    const std::vector<Point> fitted = mesh.points;
-    std::vector<double> alpha(nP, 1.0); // 1: fitted position, 0: reference position
+    // The points blended back so far: their fitted position and alpha (1: fitted position,
+    // 0: reference position); every other point is at its fitted position, alpha 1.
+    std::vector<label> blendIndex(nP, noLabel);
+    std::vector<Point> fitted;
+    std::vector<double> alpha;
+    auto alphaOf = [&](label p) { return blendIndex[p] == noLabel ? 1.0 : alpha[blendIndex[p]]; };
     std::vector<char> pointMark(nP, 0), cellMark(nC, 0), faceMark(nF, 0);
     std::vector<label> changed, dirtyCells, checkFaces, nextBad;
     for (int round = 0; round < options.maxRounds && !badFaces.empty(); ++round)
@@ -174,7 +175,7 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
                 {
                     for (label v : mesh.face(cfi))
                     {
-                        if (!pointMark[v] && alpha[v] > 0.0)
+                        if (!pointMark[v] && alphaOf(v) > 0.0)
                         {
                             pointMark[v] = 1;
                             changed.push_back(v);
@@ -189,8 +190,15 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
         for (label v : changed)
         {
             pointMark[v] = 0;
-            alpha[v] = alpha[v] > 0.2 ? alpha[v] - 0.25 : 0.0;
-            mesh.points[v] = reference[v] + alpha[v] * (fitted[v] - reference[v]);
+            if (blendIndex[v] == noLabel)
+            {
+                blendIndex[v] = static_cast<label>(fitted.size());
+                fitted.push_back(mesh.points[v]);
+                alpha.push_back(1.0);
+            }
+            const label k = blendIndex[v];
+            alpha[k] = alpha[k] > 0.2 ? alpha[k] - 0.25 : 0.0;
+            mesh.points[v] = reference[v] + alpha[k] * (fitted[k] - reference[v]);
             for (label c : addr.pointCells[v])
             {
                 if (!cellMark[c])
@@ -220,9 +228,15 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
                           [&](std::size_t i)
                           {
                               const label f = checkFaces[i];
-                              bad[f] = candidateFace[f] &&
-                                       failsBound(faceFigures(mesh, mesh.points, geom, f),
-                                                  refFig[f], cosBound, options.maxSkewness);
+                              if (!candidateFace[f])
+                              {
+                                  bad[f] = 0;
+                                  return;
+                              }
+                              const auto slot = std::lower_bound(cFaces.begin(), cFaces.end(), f) -
+                                                cFaces.begin();
+                              bad[f] = failsBound(faceFigures(mesh, mesh.points, geom, f),
+                                                  refFig[slot], cosBound, options.maxSkewness);
                           });
         for (label f : checkFaces) faceMark[f] = 0;
         // Faces not checked keep their state: the failing ones are the old failing ones
@@ -243,17 +257,18 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     label nLogged = 0;
     for (label p = 0; p < nP; ++p)
     {
-        if (alpha[p] >= 1.0) continue;
+        const label k = blendIndex[p];
+        if (k == noLabel || alpha[k] >= 1.0) continue;
         ++res.nBlendedPoints;
         if (!addr.isBoundaryPoint[p]) continue;
         ++res.nReleasedBoundaryPoints;
-        box.add(fitted[p]);
+        box.add(fitted[k]);
         if (nLogged < 10)
         {
             ++nLogged;
             std::ostringstream os;
-            os << "point " << p << " at (" << fitted[p].x() << ' ' << fitted[p].y() << ' '
-               << fitted[p].z() << ") moved back " << 1.0 - alpha[p]
+            os << "point " << p << " at (" << fitted[k].x() << ' ' << fitted[k].y() << ' '
+               << fitted[k].z() << ") moved back " << 1.0 - alpha[k]
                << " of the way to its template position: a face of its cells was above the"
                << " quality bound (non-orthogonality " << options.maxNonOrtho << ", skewness "
                << options.maxSkewness << ") or had a negative pyramid";

@@ -19,6 +19,8 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
     const label nP = mesh.nPoints();
     const label nC = mesh.nCells();
     SafeMoveResult res;
+    // Per-point and per-cell state is kept for the moved points and the cells around
+    // them only (found by binary search in these ascending lists), not for the mesh.
     std::vector<label> moved;
     for (label p = 0; p < nP; ++p)
     {
@@ -26,9 +28,13 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
     }
     res.nRequested = static_cast<label>(moved.size());
     if (moved.empty()) return res;
+    auto movedIndex = [&](label p) -> label
+    {
+        const auto it = std::lower_bound(moved.begin(), moved.end(), p);
+        return it != moved.end() && *it == p ? static_cast<label>(it - moved.begin()) : noLabel;
+    };
 
     // Every cell touching a moved point, with the quality it may not fall below.
-    std::vector<double> limit(nC, -GREAT);
     std::vector<char> cellFlag(nC, 0);
     for (label p : moved)
     {
@@ -39,40 +45,42 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
     {
         if (cellFlag[c]) affected.push_back(c);
     }
+    std::vector<double> limit(affected.size());
     tbb::parallel_for(std::size_t(0), affected.size(),
-                      [&](std::size_t i)
-                      {
-                          const label c = affected[i];
-                          limit[c] = std::min(options.minTetQuality, geom.cells[c].tetQuality);
+                      [&](std::size_t i) {
+                          limit[i] =
+                              std::min(options.minTetQuality, geom.cells[affected[i]].tetQuality);
                       });
 
     std::vector<Point> oldPos(moved.size());
-    std::vector<double> scale(nP, 0.0);
-    std::vector<label> movedIndex(nP, noLabel);
+    std::vector<double> scale(moved.size(), 1.0);
     for (std::size_t i = 0; i < moved.size(); ++i)
     {
         const label p = moved[i];
         oldPos[i] = mesh.points[p];
-        scale[p] = 1.0;
-        movedIndex[p] = static_cast<label>(i);
         mesh.points[p] = trial[p];
     }
     geom.update(mesh, addr, moved);
 
-    std::vector<label> toCheck = std::move(affected);
+    std::vector<label> toCheck = affected;
     std::vector<char> bad;
-    std::vector<char> changed(nP, 0);
-    std::vector<label> changedPoints;
+    std::vector<char> changed(moved.size(), 0);
+    std::vector<label> changedPoints; // moved indices, then points
     for (int round = 0;; ++round)
     {
         const label nCheck = static_cast<label>(toCheck.size());
         bad.assign(nCheck, 0);
-        tbb::parallel_for(label(0), nCheck,
-                          [&](label i)
-                          {
-                              const label c = toCheck[i];
-                              bad[i] = geom.cells[c].tetQuality < limit[c];
-                          });
+        tbb::parallel_for(
+            label(0), nCheck,
+            [&](label i)
+            {
+                const label c = toCheck[i];
+                const std::size_t k =
+                    round == 0 ? std::size_t(i)
+                               : std::size_t(std::lower_bound(affected.begin(), affected.end(), c) -
+                                             affected.begin());
+                bad[i] = geom.cells[c].tetQuality < limit[k];
+            });
         changedPoints.clear();
         for (label i = 0; i < nCheck; ++i)
         {
@@ -81,22 +89,25 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
             {
                 for (label v : mesh.face(f))
                 {
-                    if (scale[v] > 0.0 && !changed[v])
+                    const label k = movedIndex(v);
+                    if (k != noLabel && scale[k] > 0.0 && !changed[k])
                     {
-                        changed[v] = 1;
-                        changedPoints.push_back(v);
+                        changed[k] = 1;
+                        changedPoints.push_back(k);
                     }
                 }
             }
         }
         if (changedPoints.empty()) break;
+        // Moved indices ascend with the points.
         std::sort(changedPoints.begin(), changedPoints.end());
-        for (label v : changedPoints)
+        for (label& k : changedPoints)
         {
-            changed[v] = 0;
-            scale[v] = round < options.maxHalvings ? 0.5 * scale[v] : 0.0;
-            const label i = movedIndex[v];
-            mesh.points[v] = oldPos[i] + scale[v] * (trial[v] - oldPos[i]);
+            changed[k] = 0;
+            scale[k] = round < options.maxHalvings ? 0.5 * scale[k] : 0.0;
+            const label v = moved[k];
+            mesh.points[v] = oldPos[k] + scale[k] * (trial[v] - oldPos[k]);
+            k = v;
         }
         geom.update(mesh, addr, changedPoints);
         toCheck.clear();
@@ -115,18 +126,19 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
         std::sort(toCheck.begin(), toCheck.end());
     }
     changedPoints.clear();
-    for (label p : moved)
+    for (std::size_t k = 0; k < moved.size(); ++k)
     {
-        if (scale[p] == 1.0)
+        const label p = moved[k];
+        if (scale[k] == 1.0)
             ++res.nFull;
-        else if (scale[p] > 0.0)
+        else if (scale[k] > 0.0)
             ++res.nPartial;
         else
         {
             ++res.nReverted;
-            if (mesh.points[p] != oldPos[movedIndex[p]])
+            if (mesh.points[p] != oldPos[k])
             {
-                mesh.points[p] = oldPos[movedIndex[p]];
+                mesh.points[p] = oldPos[k];
                 changedPoints.push_back(p);
             }
         }

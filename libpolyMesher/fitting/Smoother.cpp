@@ -196,7 +196,10 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               if (s2 * s2 * s2 < m3h3 * m3h3) return;
                               trial[p] = mesh.points[p] + step;
                           });
-        before = mesh.points;
+        // Positions before the move, of the points that may move only.
+        before.resize(nActive);
+        tbb::parallel_for(std::size_t(0), nActive,
+                          [&](std::size_t i) { before[i] = mesh.points[active[i]]; });
         SafeMoveResult mv = moveSafely(mesh, addr, trial, options.safe, geom);
         res.nRejected += mv.nReverted;
 
@@ -207,7 +210,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                           [&](std::size_t i)
                           {
                               const label p = active[i];
-                              if (mesh.points[p] == before[p])
+                              if (mesh.points[p] == before[i])
                               {
                                   undo[p] = 0;
                                   return;
@@ -217,18 +220,19 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               undo[p] = wa < wb - 1e-12 && wa < guardCos;
                           });
         label nUndo = 0;
-        for (label p : active)
+        for (std::size_t i = 0; i < nActive; ++i)
         {
+            const label p = active[i];
             if (undo[p])
             {
-                trial[p] = before[p];
+                trial[p] = before[i];
                 frozen[p] = options.freezeUndone;
                 ++nUndo;
             }
         }
         if (nUndo > 0) moveSafely(mesh, addr, trial, options.safe, geom);
         label nMoved = 0;
-        for (label p : active) nMoved += mesh.points[p] != before[p];
+        for (std::size_t i = 0; i < nActive; ++i) nMoved += mesh.points[active[i]] != before[i];
         res.nMoved += nMoved;
         res.nRejected += nUndo;
         if (nMoved == 0) break;

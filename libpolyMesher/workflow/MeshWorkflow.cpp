@@ -13,6 +13,7 @@
 #include "morph/TemplateMorph.hpp"
 #include "octree/Octree.hpp"
 #include "octree/OctreeSettings.hpp"
+#include "quality/MeshQualityLimits.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "template/TetTemplate.hpp"
@@ -61,6 +62,54 @@ void stageHeader(const std::string& what)
     info() << "\n" << what << "\n" << std::string(what.size(), '~') << "\n";
 }
 
+// What boundary fitting may change in a mesh: the point positions and the boundary faces
+// (regrouped into patches), the patches and the face zones. The internal faces, the
+// cells and the number of points stay, so they are not copied.
+struct MorphedTemplate
+{
+    std::vector<Point> points;
+    label nInternalFaces = 0;
+    label nInternalVertices = 0;        // faceOffsets[nInternalFaces]
+    std::vector<label> boundaryOffsets; // of the boundary faces, from nInternalVertices
+    std::vector<label> boundaryVertices;
+    std::vector<label> boundaryOwner;
+    std::vector<Patch> patches;
+    std::vector<Zone> faceZones;
+
+    explicit MorphedTemplate(const PolyMesh& mesh)
+        : points(mesh.points), nInternalFaces(mesh.nInternalFaces()),
+          nInternalVertices(mesh.faceOffsets[mesh.nInternalFaces()]),
+          boundaryOffsets(mesh.faceOffsets.begin() + mesh.nInternalFaces(), mesh.faceOffsets.end()),
+          boundaryVertices(mesh.faceVertices.begin() + nInternalVertices, mesh.faceVertices.end()),
+          boundaryOwner(mesh.owner.begin() + mesh.nInternalFaces(), mesh.owner.end()),
+          patches(mesh.patches), faceZones(mesh.faceZones)
+    {
+    }
+
+    // Puts the template back into mesh, the fitted version of it.
+    void restore(PolyMesh& mesh)
+    {
+        if (mesh.nPoints() != static_cast<label>(points.size()) ||
+            mesh.nInternalFaces() != nInternalFaces ||
+            mesh.faceOffsets[nInternalFaces] != nInternalVertices)
+        {
+            fatal("runMeshWorkflow: boundary fitting changed the internal faces or the points "
+                  "of the mesh; the morphed template cannot be restored");
+        }
+        mesh.points = std::move(points);
+        mesh.faceOffsets.resize(nInternalFaces);
+        mesh.faceOffsets.insert(mesh.faceOffsets.end(), boundaryOffsets.begin(),
+                                boundaryOffsets.end());
+        mesh.faceVertices.resize(nInternalVertices);
+        mesh.faceVertices.insert(mesh.faceVertices.end(), boundaryVertices.begin(),
+                                 boundaryVertices.end());
+        mesh.owner.resize(nInternalFaces);
+        mesh.owner.insert(mesh.owner.end(), boundaryOwner.begin(), boundaryOwner.end());
+        mesh.patches = std::move(patches);
+        mesh.faceZones = std::move(faceZones);
+    }
+};
+
 void stageFooter(const Timer& timer)
 {
     info() << "    time " << timer.seconds() << " s, peak memory " << formatBytes(peakMemoryBytes())
@@ -82,6 +131,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         fatal("meshDict: boundaryLayers must be a dictionary");
     }
     if (layerDict) readBoundaryLayerSettings(*layerDict, {}); // checks the values now
+    const MeshQualityLimits qualityLimits = readMeshQualityLimits(meshDict);
 
     Timer timer;
     stageHeader("Surface");
@@ -91,17 +141,21 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
            << surface.patches.size() << " patches\n";
     stageFooter(timer);
 
-    stageHeader("Octree");
-    timer.reset();
-    const RefinementGeometry extra = loadRefinementGeometry(settings);
-    Octree octree(surface, settings, extra);
-    octree.build();
-    const OctreeLeaves leaves = octree.keptLeaves();
-    stageFooter(timer);
+    TetTemplate tets;
+    {
+        // The octree and its leaves are needed for the template only.
+        stageHeader("Octree");
+        timer.reset();
+        const RefinementGeometry extra = loadRefinementGeometry(settings);
+        Octree octree(surface, settings, extra);
+        octree.build();
+        const OctreeLeaves leaves = octree.keptLeaves();
+        stageFooter(timer);
 
-    stageHeader("Tetrahedral template");
-    timer.reset();
-    TetTemplate tets = buildTetTemplate(leaves);
+        stageHeader("Tetrahedral template");
+        timer.reset();
+        tets = buildTetTemplate(leaves);
+    }
     printTetTemplateQuality(tets, tetTemplateQuality(tets), info());
     stageFooter(timer);
 
@@ -159,10 +213,15 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         fitOptions.captureFeatures = lastStage >= stageIndex("edgeExtraction");
         if (lastStage < stageIndex("meshOptimisation")) fitOptions.nOptimisationCycles = 0;
         fitOptions.features.featureAngle = meshDict.getOrDefault<double>("featureAngle", 45.0);
+        fitOptions.guard.maxNonOrtho = qualityLimits.maxNonOrthogonality;
+        fitOptions.guard.maxSkewness = qualityLimits.maxSkewness;
         const SearchNearest nearest(search);
         // The morphed template passes every check; the fitted mesh must too, or the
         // template is what gets written (with the user's patch names), and the log says so.
-        PolyMesh morphed = mesh;
+        // Fitting moves points and regroups boundary faces only, so the points and the
+        // boundary part are all of the morphed template that need keeping.
+        MorphedTemplate morphed(mesh);
+        fitOptions.templatePoints = &morphed.points;
         const Dictionary* renameDict = meshDict.findDict("renameBoundary");
         fitBoundary(mesh, nearest, fitOptions, renameDict);
         MeshVerdict fitted = meshVerdict(mesh);
@@ -173,7 +232,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
             warning("boundary fitting left a mesh that fails checkMesh (" + failed.substr(1) +
                     "; max skewness " + std::to_string(fitted.maxSkewness) +
                     "): keeping the unfitted, morphed template instead");
-            mesh = std::move(morphed);
+            morphed.restore(mesh);
             if (renameDict) renameBoundary(mesh, *renameDict);
             if (summary) summary->fittingRejected = true;
             fitted = meshVerdict(mesh);
@@ -187,8 +246,9 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         {
             stageHeader("Boundary layers");
             timer.reset();
-            const BoundaryLayerSettings layerSettings =
+            BoundaryLayerSettings layerSettings =
                 readBoundaryLayerSettings(*layerDict, mesh.patches);
+            layerSettings.maxNonOrthogonality = qualityLimits.maxNonOrthogonality;
             if (layerSettings.any())
             {
                 BoundaryLayerStats layerStats;
