@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
 
+#include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
+#include "fitting/FeatureChains.hpp"
 #include "fitting/Projection.hpp"
+#include "fitting/QualityGuard.hpp"
 #include "fitting/Smoother.hpp"
 #include "surface/FeatureEdges.hpp"
 
@@ -32,6 +36,7 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
     const FeatureEdges fe = findFeatureEdges(surface, fo);
     sf.edges = fe.edges;
     sf.corners = fe.corners;
+    sf.chains = fe.chains;
     // Flood fill triangles across edges that are not features.
     const label nT = surface.nTriangles();
     std::vector<std::pair<std::array<label, 2>, label>> edgeTri;
@@ -78,69 +83,6 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
     return sf;
 }
 
-namespace
-{
-// Uniform grid of feature segments for nearest-segment queries.
-class SegmentGrid
-{
-public:
-    SegmentGrid(const std::vector<Point>& pts, const std::vector<std::array<label, 2>>& segs,
-                double cell)
-        : pts_(pts), segs_(segs), cell_(cell)
-    {
-        for (label s = 0; s < static_cast<label>(segs.size()); ++s)
-        {
-            BoundBox b;
-            b.add(pts[segs[s][0]]);
-            b.add(pts[segs[s][1]]);
-            const auto lo = key(b.min), hi = key(b.max);
-            for (long i = lo[0]; i <= hi[0]; ++i)
-                for (long j = lo[1]; j <= hi[1]; ++j)
-                    for (long k = lo[2]; k <= hi[2]; ++k) bins_[{i, j, k}].push_back(s);
-        }
-    }
-    // Nearest point on any segment within radius; returns false if none.
-    bool nearest(const Point& p, double radius, Point& best, label& bestSeg) const
-    {
-        const auto lo = key(p - Vector::Constant(radius)), hi = key(p + Vector::Constant(radius));
-        double bestD = radius * radius;
-        bool found = false;
-        for (long i = lo[0]; i <= hi[0]; ++i)
-            for (long j = lo[1]; j <= hi[1]; ++j)
-                for (long k = lo[2]; k <= hi[2]; ++k)
-                {
-                    auto it = bins_.find({i, j, k});
-                    if (it == bins_.end()) continue;
-                    for (label s : it->second)
-                    {
-                        const Point q =
-                            closestPointOnSegment(p, pts_[segs_[s][0]], pts_[segs_[s][1]]);
-                        const double d = (q - p).squaredNorm();
-                        if (d < bestD || (d == bestD && found && s < bestSeg))
-                        {
-                            bestD = d;
-                            best = q;
-                            bestSeg = s;
-                            found = true;
-                        }
-                    }
-                }
-        return found;
-    }
-
-private:
-    std::array<long, 3> key(const Point& p) const
-    {
-        return {long(std::floor(p.x() / cell_)), long(std::floor(p.y() / cell_)),
-                long(std::floor(p.z() / cell_))};
-    }
-    const std::vector<Point>& pts_;
-    const std::vector<std::array<label, 2>>& segs_;
-    double cell_;
-    std::map<std::array<long, 3>, std::vector<label>> bins_;
-};
-} // namespace
-
 FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options)
@@ -148,6 +90,227 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     FittingGeometry geom(mesh, addr);
     return captureFeatures(mesh, addr, surface, fixed, options, geom);
 }
+
+namespace
+{
+// Points within nLayers edges of the seeds, by layer (layerOf: 0 for the seeds, -1
+// elsewhere; the caller resets it). Boundary points join only the first
+// nBoundaryLayers layers and never when held (they stay where they are).
+void neighbourLayers(const MeshAddressing& addr, const std::vector<label>& seeds, int nLayers,
+                     int nBoundaryLayers, const std::vector<char>& held,
+                     std::vector<std::vector<label>>& layers, std::vector<int>& layerOf)
+{
+    layers.clear();
+    for (label p : seeds) layerOf[p] = 0;
+    const std::vector<label>* front = &seeds;
+    for (int l = 1; l <= nLayers; ++l)
+    {
+        std::vector<label> next;
+        for (label p : *front)
+        {
+            for (label q : addr.pointPoints[p])
+            {
+                if (layerOf[q] >= 0) continue;
+                if (addr.isBoundaryPoint[q] && (l > nBoundaryLayers || held[q])) continue;
+                layerOf[q] = l;
+                next.push_back(q);
+            }
+        }
+        std::sort(next.begin(), next.end());
+        layers.push_back(std::move(next));
+        front = &layers.back();
+    }
+}
+
+// Puts a boundary point on the surface region it belongs to (the region of the
+// boundary faces around it, between the chains): the nearest surface point if it lies
+// in that region, else the point's plane of its home triangle (a triangle of its
+// region near it), so points next to a feature do not jump across it.
+struct RegionProjector
+{
+    const NearestSurface& surface;
+    const std::vector<label>& triangleRegion;
+    std::vector<label> pointRegion;  // noLabel: any region (not known or on a chain)
+    std::vector<label> homeTriangle; // noLabel: none
+
+    Point project(label p, const Point& x) const
+    {
+        const NearestHit hit = surface.nearest(x);
+        if (!hit.hit()) return x;
+        const label r = pointRegion[p];
+        if (r == noLabel || triangleRegion[hit.triangle] == r) return hit.point;
+        const label t = homeTriangle[p];
+        if (t == noLabel) return x;
+        const TriSurface& s = surface.surface();
+        const auto& tr = s.triangles[t];
+        Vector n = (s.points[tr[1]] - s.points[tr[0]]).cross(s.points[tr[2]] - s.points[tr[0]]);
+        if (n.norm() <= VSMALL) return x;
+        n.normalize();
+        return x - n * (x - s.points[tr[0]]).dot(n);
+    }
+};
+
+// The seeds' displacements (trial - points) carried into the layers, fading linearly to
+// nothing one layer beyond the last, so the cells next to a moved boundary point move
+// with it instead of being squashed (as the projection does). Boundary points that
+// follow stay on the plane of the surface triangle they are on (planeOf).
+void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
+                       const std::vector<std::vector<label>>& layers,
+                       const std::vector<int>& layerOf, const RegionProjector& onRegion,
+                       std::vector<Point>& trial)
+{
+    const int n = static_cast<int>(layers.size());
+    for (int l = 1; l <= n; ++l)
+    {
+        const std::vector<label>& pts = layers[l - 1];
+        const double fade = double(n + 1 - l) / double(n + 2 - l);
+        std::vector<Vector> d(pts.size(), Vector::Zero());
+        tbb::parallel_for(std::size_t(0), pts.size(),
+                          [&](std::size_t i)
+                          {
+                              const label p = pts[i];
+                              Vector sum = Vector::Zero();
+                              int k = 0;
+                              for (label q : addr.pointPoints[p])
+                              {
+                                  if (layerOf[q] != l - 1) continue;
+                                  sum += trial[q] - mesh.points[q];
+                                  ++k;
+                              }
+                              if (k > 0) d[i] = fade * sum / k;
+                              if (!addr.isBoundaryPoint[p] || k == 0) return;
+                              d[i] = onRegion.project(p, mesh.points[p] + d[i]) - mesh.points[p];
+                          });
+        for (std::size_t i = 0; i < pts.size(); ++i) trial[pts[i]] = mesh.points[pts[i]] + d[i];
+    }
+}
+
+// Jacobi boundary Laplacian, each point put back on its region, of the free boundary
+// points within options.nRelaxRings boundary rings of the seeds; the interior next to
+// them follows (one layer).
+void relaxBoundaryBand(PolyMesh& mesh, const MeshAddressing& addr, const RegionProjector& onRegion,
+                       const std::vector<label>& seeds, const std::vector<char>& held,
+                       const FeatureCaptureOptions& options, FittingGeometry& geom)
+{
+    if (options.nRelaxRings <= 0 || options.nRelaxIterations <= 0) return;
+    std::vector<char> in(mesh.nPoints(), 0);
+    std::vector<label> band, front = seeds;
+    for (label p : seeds) in[p] = 1;
+    for (int ring = 0; ring < options.nRelaxRings; ++ring)
+    {
+        std::vector<label> next;
+        for (label p : front)
+            for (label q : addr.boundaryPointPoints[p])
+                if (!in[q] && !held[q]) in[q] = 1, next.push_back(q);
+        band.insert(band.end(), next.begin(), next.end());
+        front.swap(next);
+    }
+    std::sort(band.begin(), band.end());
+    if (band.empty()) return;
+    std::vector<int> layerOf(mesh.nPoints(), -1);
+    std::vector<std::vector<label>> layers;
+    for (int it = 0; it < options.nRelaxIterations; ++it)
+    {
+        std::vector<Point> trial = mesh.points;
+        tbb::parallel_for(std::size_t(0), band.size(),
+                          [&](std::size_t i)
+                          {
+                              const label p = band[i];
+                              Point mean = Point::Zero();
+                              int k = 0;
+                              for (label q : addr.boundaryPointPoints[p])
+                                  mean += mesh.points[q], ++k;
+                              if (k == 0) return;
+                              const Point x = mesh.points[p] + 0.5 * (mean / k - mesh.points[p]);
+                              trial[p] = onRegion.project(p, x);
+                          });
+        neighbourLayers(addr, band, 1, 0, held, layers, layerOf);
+        carryDisplacement(mesh, addr, layers, layerOf, onRegion, trial);
+        for (label p : band) layerOf[p] = -1;
+        for (const auto& l : layers)
+            for (label q : l) layerOf[q] = -1;
+        moveSafely(mesh, addr, trial, options.safe, geom);
+    }
+}
+
+struct MoveOutcome
+{
+    label nReached = 0;
+    label nGaveUp = 0;
+    label worstPoint = noLabel;
+    double worstDistance = 0.0;
+};
+
+// Moves the points onto their targets in steps, the interior around them following,
+// each step followed by smoothing of a band of cells around them; points held back by
+// the validity check try again with a wider neighbourhood following them.
+MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
+                            const RegionProjector& onRegion, const std::vector<label>& pts,
+                            const std::vector<Point>& target, const std::vector<char>& held,
+                            const FeatureCaptureOptions& options, FittingGeometry& geom)
+{
+    MoveOutcome out;
+    if (pts.empty()) return out;
+    std::vector<int> layerOf(mesh.nPoints(), -1);
+    std::vector<std::vector<label>> layers;
+    // Only the interior is smoothed (it makes room).
+    std::vector<char> still(mesh.nPoints(), 0);
+    for (label p : addr.boundaryPoints) still[p] = 1;
+    SmootherOptions so;
+    so.nIterations = 2;
+    so.qualityGuardAngle = 90.0;
+    so.safe = options.safe;
+    so.nBandLayers = options.nBandLayers;
+    auto step = [&](const std::vector<label>& active, double frac, int nLayers)
+    {
+        const std::vector<Point> before = mesh.points;
+        std::vector<Point> trial = mesh.points;
+        for (label p : active) trial[p] = mesh.points[p] + frac * (target[p] - mesh.points[p]);
+        neighbourLayers(addr, active, nLayers, 2, held, layers, layerOf);
+        carryDisplacement(mesh, addr, layers, layerOf, onRegion, trial);
+        for (label p : active) layerOf[p] = -1;
+        for (const auto& l : layers)
+            for (label q : l) layerOf[q] = -1;
+        moveSafely(mesh, addr, trial, options.safe, geom);
+        // The boundary points around spread out on their own regions (boundary
+        // Laplacian, projected), so the faces next to the chains do not stay squashed.
+        relaxBoundaryBand(mesh, addr, onRegion, active, held, options, geom);
+        so.bandSeeds = active;
+        smoothMesh(mesh, addr, still, so, nullptr, geom);
+        // Faces pushed beyond the bound go back towards where the step started (as in
+        // the projection); the next step tries again from there.
+        guardQuality(mesh, addr, before, options.stepGuard, geom);
+    };
+    const int nSteps = options.nSteps;
+    for (int s = 0; s < nSteps; ++s) step(pts, 1.0 / (nSteps - s), 3);
+    // Retries for the points held back, with more of the neighbourhood moving with them.
+    std::vector<label> left;
+    for (int retry = 0; retry <= options.nRetries; ++retry)
+    {
+        left.clear();
+        for (label p : pts)
+            if (mesh.points[p] != target[p]) left.push_back(p);
+        if (left.empty() || retry == options.nRetries) break;
+        so.nBandLayers = options.nBandLayers + 2 * (retry + 1);
+        // Half way, then the rest: a held-back point is often one whose last part of
+        // the move needed the smoothing after the first.
+        step(left, 0.5, 3 + 2 * (retry + 1));
+        step(left, 1.0, 3 + 2 * (retry + 1));
+    }
+    out.nGaveUp = static_cast<label>(left.size());
+    out.nReached = static_cast<label>(pts.size()) - out.nGaveUp;
+    for (label p : left)
+    {
+        const double d = (mesh.points[p] - target[p]).norm();
+        if (d > out.worstDistance)
+        {
+            out.worstDistance = d;
+            out.worstPoint = p;
+        }
+    }
+    return out;
+}
+} // namespace
 
 FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
@@ -161,9 +324,30 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     res.nRegions = sf.nRegions;
     if (sf.edges.empty()) return res;
 
+    // The curves, and the chains of mesh edges that will follow them.
+    const FeatureCurves fc = featureCurves(s, sf.chains);
+    res.nCurves = static_cast<label>(fc.curves.size());
+    res.nConcaveCurves = fc.nConcave;
+    const std::vector<double> size = boundaryPointSize(mesh, addr);
+    // The chains look for points by the cell size (the cube root of the volume of the
+    // cells around a point): boundary edges of the dual are much shorter than its cells,
+    // and a rounded corner can be a couple of cells from the surface corner.
+    std::vector<double> cellSize(mesh.nPoints(), 0.0);
+    tbb::parallel_for(std::size_t(0), addr.boundaryPoints.size(),
+                      [&](std::size_t i)
+                      {
+                          const label p = addr.boundaryPoints[i];
+                          double sum = 0.0;
+                          for (label c : addr.pointCells[p])
+                              sum += std::cbrt(std::max(geom.cells[c].volume, 0.0));
+                          cellSize[p] = sum / std::max<std::size_t>(addr.pointCells[p].size(), 1);
+                      });
+    FeatureChainOptions co;
+    co.maxSnapDistance = options.maxSnapDistance;
+    // Regions seen by each boundary point (its faces' nearest triangles).
     const label nI = mesh.nInternalFaces();
     const label nBF = mesh.nBoundaryFaces();
-    std::vector<label> faceRegion(nBF, 0);
+    std::vector<label> faceRegion(nBF, 0), faceTriangle(nBF, noLabel);
     tbb::parallel_for(label(0), nBF,
                       [&](label b)
                       {
@@ -172,116 +356,192 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                           faceCentreAndArea(mesh.points, mesh.face(nI + b), cf, sa);
                           const NearestHit hit = surface.nearest(cf);
                           faceRegion[b] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
+                          faceTriangle[b] = hit.triangle;
                       });
-    const std::vector<double> size = boundaryPointSize(mesh, addr);
-    double meanSize = 0.0;
-    for (label p : addr.boundaryPoints) meanSize += size[p];
-    meanSize /= std::max<std::size_t>(addr.boundaryPoints.size(), 1);
-    const SegmentGrid grid(s.points, sf.edges, std::max(meanSize, VSMALL) * 2.0);
-
-    // Regions seen by each boundary point.
-    const label nB = static_cast<label>(addr.boundaryPoints.size());
-    std::vector<int> nRegionsSeen(nB, 0);
-    tbb::parallel_for(label(0), nB,
-                      [&](label i)
+    std::vector<int> pointRegions(mesh.nPoints(), 0);
+    tbb::parallel_for(std::size_t(0), addr.boundaryPoints.size(),
+                      [&](std::size_t i)
                       {
+                          const label p = addr.boundaryPoints[i];
                           label seen[8];
                           int n = 0;
-                          for (label f : addr.pointBoundaryFaces[addr.boundaryPoints[i]])
+                          for (label f : addr.pointBoundaryFaces[p])
                           {
                               const label r = faceRegion[f - nI];
-                              if (std::find(seen, seen + n, r) == seen + n && n < 8) seen[n++] = r;
+                              if (n < 8 && std::find(seen, seen + n, r) == seen + n) seen[n++] = r;
                           }
-                          nRegionsSeen[i] = n;
+                          pointRegions[p] = n;
                       });
+    const MeshFeatureChains mc = findMeshChains(mesh, addr, fc, cellSize, pointRegions, co);
+    res.nChains = mc.nCapturedCurves;
 
-    std::vector<Point> trial = mesh.points;
-    // Corners: the nearest point that sees >= 3 regions (else any boundary point) within
-    // reach takes each corner.
-    std::vector<char> isCorner(mesh.nPoints(), 0);
-    for (label corner : sf.corners)
+    // Targets: the node points onto their nodes, the chain points onto their curves in
+    // order along them.
+    const label nP = mesh.nPoints();
+    std::vector<Point> target = mesh.points;
+    std::vector<char> role(nP, 0); // 1 edge point, 2 corner (node) point
+    for (label n = 0; n < static_cast<label>(fc.nodes.size()); ++n)
     {
-        const Point& c = s.points[corner];
-        label best = noLabel;
-        double bestD = GREAT;
-        for (int pass = 0; pass < 2 && best == noLabel; ++pass)
+        const label p = mc.nodePoint[n];
+        if (p == noLabel || fixed[p]) continue;
+        target[p] = fc.nodes[n];
+        role[p] = 2;
+    }
+    for (std::size_t c = 0; c < fc.curves.size(); ++c)
+    {
+        const std::vector<label>& chain = mc.chains[c];
+        if (chain.size() < 2) continue;
+        const std::vector<Point> t = snapTargets(mesh, fc.curves[c], chain);
+        for (std::size_t i = 1; i + 1 < chain.size(); ++i)
         {
-            for (label i = 0; i < nB; ++i)
+            if (fixed[chain[i]]) continue;
+            target[chain[i]] = t[i];
+            role[chain[i]] = 1;
+        }
+    }
+    std::vector<label> corners, edgePoints;
+    for (label p : addr.boundaryPoints)
+    {
+        if (role[p] == 2) corners.push_back(p);
+        if (role[p] == 1) edgePoints.push_back(p);
+    }
+    // The regions on the mesh: the boundary faces joined across edges that are not on a
+    // chain, each part taking the region most of its faces are nearest to.
+    RegionProjector onRegion{surface, sf.triangleRegion, std::vector<label>(nP, noLabel),
+                             std::vector<label>(nP, noLabel)};
+    {
+        std::vector<std::pair<label, label>> chainEdges;
+        for (const std::vector<label>& chain : mc.chains)
+            for (std::size_t i = 1; i < chain.size(); ++i)
+                chainEdges.emplace_back(std::minmax(chain[i - 1], chain[i]));
+        std::sort(chainEdges.begin(), chainEdges.end());
+        std::vector<std::tuple<label, label, label>> edgeFaces; // lower, higher, face
+        for (label b = 0; b < nBF; ++b)
+        {
+            const auto f = mesh.face(nI + b);
+            for (std::size_t k = 0; k < f.size(); ++k)
             {
-                const label p = addr.boundaryPoints[i];
-                if ((pass == 0 && nRegionsSeen[i] < 3) || isCorner[p] || fixed[p]) continue;
-                const double d = (mesh.points[p] - c).norm();
-                if (d < bestD && d <= options.maxSnapDistance * size[p])
+                const auto [lo, hi] = std::minmax(f[k], f[(k + 1) % f.size()]);
+                edgeFaces.emplace_back(lo, hi, b);
+            }
+        }
+        std::sort(edgeFaces.begin(), edgeFaces.end());
+        std::vector<label> parent(nBF);
+        for (label b = 0; b < nBF; ++b) parent[b] = b;
+        for (std::size_t i = 0; i + 1 < edgeFaces.size(); ++i)
+        {
+            const auto [lo, hi, b] = edgeFaces[i];
+            const auto [lo2, hi2, b2] = edgeFaces[i + 1];
+            if (lo != lo2 || hi != hi2) continue;
+            if (std::binary_search(chainEdges.begin(), chainEdges.end(), std::make_pair(lo, hi)))
+                continue;
+            const label r1 = rootOf(parent, b), r2 = rootOf(parent, b2);
+            if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
+        }
+        std::map<std::pair<label, label>, label> votes; // (part, region) -> faces
+        std::vector<label> part(nBF);
+        for (label b = 0; b < nBF; ++b)
+        {
+            part[b] = rootOf(parent, b);
+            ++votes[{part[b], faceRegion[b]}];
+        }
+        std::vector<label> partRegion(nBF, noLabel), best(nBF, 0);
+        for (const auto& [key, n] : votes)
+            if (n > best[key.first]) best[key.first] = n, partRegion[key.first] = key.second;
+        for (label p : addr.boundaryPoints)
+        {
+            if (role[p]) continue; // on a chain: between regions
+            label r = noLabel;
+            bool one = true;
+            for (label f : addr.pointBoundaryFaces[p])
+            {
+                const label rf = partRegion[part[f - nI]];
+                if (r != noLabel && rf != r) one = false;
+                r = rf;
+            }
+            if (!one) continue;
+            onRegion.pointRegion[p] = r;
+            for (label f : addr.pointBoundaryFaces[p])
+            {
+                const label t = faceTriangle[f - nI];
+                if (t != noLabel && sf.triangleRegion[t] == r)
                 {
-                    bestD = d;
-                    best = p;
+                    onRegion.homeTriangle[p] = t;
+                    break;
                 }
             }
         }
-        if (best != noLabel)
-        {
-            isCorner[best] = 1;
-            trial[best] = c;
-        }
     }
-    // Edge points.
-    std::vector<char> isEdge(mesh.nPoints(), 0);
-    tbb::parallel_for(
-        label(0), nB,
-        [&](label i)
-        {
-            const label p = addr.boundaryPoints[i];
-            if (isCorner[p] || fixed[p] || nRegionsSeen[i] < 2) return;
-            Point q;
-            label seg = noLabel;
-            if (grid.nearest(mesh.points[p], options.maxSnapDistance * size[p], q, seg))
-            {
-                trial[p] = q;
-                isEdge[p] = 1;
-            }
-        });
-    const std::vector<Point> target = trial;
-    // A few partial steps, each followed by interior smoothing, so the cells next to the
-    // feature make room before the last part of the move.
-    std::vector<char> captured(mesh.nPoints(), 0);
-    for (label p : addr.boundaryPoints) captured[p] = isCorner[p] || isEdge[p] || fixed[p];
-    SmootherOptions so;
-    so.nIterations = 2;
-    so.qualityGuardAngle = 90.0;
-    so.safe = options.safe;
-    // The smoothing makes room around the points that go onto the features.
-    so.nBandLayers = options.nBandLayers;
+    // The corners were placed first (their points chosen before the chains); the
+    // moves go together, so the cells at a corner keep their shape while they open.
+    std::vector<label> snapped = corners;
+    snapped.insert(snapped.end(), edgePoints.begin(), edgePoints.end());
+    std::sort(snapped.begin(), snapped.end());
+    // Held: fixed before, and every point of a chain (the chain points that reached their
+    // place stay there while the others retry).
+    std::vector<char> held = fixed;
+    for (label p : snapped) held[p] = 1;
+    const MoveOutcome oe =
+        moveOntoTargets(mesh, addr, onRegion, snapped, target, held, options, geom);
     for (label p : addr.boundaryPoints)
     {
-        if (isCorner[p] || isEdge[p]) so.bandSeeds.push_back(p);
-    }
-    for (int step = 0; step < options.nSteps + 2; ++step)
-    {
-        const double frac = step < options.nSteps ? 1.0 / (options.nSteps - step) : 1.0;
-        trial = mesh.points;
-        for (label p : addr.boundaryPoints)
-        {
-            if (isCorner[p] || isEdge[p])
-                trial[p] = mesh.points[p] + frac * (target[p] - mesh.points[p]);
-            if (step >= options.nSteps - 1 && (isCorner[p] || isEdge[p])) trial[p] = target[p];
-        }
-        moveSafely(mesh, addr, trial, options.safe, geom);
-        smoothMesh(mesh, addr, captured, so, nullptr, geom);
-    }
-    for (label p : addr.boundaryPoints)
-    {
-        if (!isCorner[p] && !isEdge[p]) continue;
-        if (mesh.points[p] != target[p])
-        {
-            ++res.nRejected; // held back (partly or fully) by the validity check
-            continue;
-        }
+        if (!role[p] || mesh.points[p] != target[p]) continue;
         fixed[p] = 1;
-        if (isCorner[p])
+        if (role[p] == 2)
             ++res.nCornerPoints;
         else
             ++res.nEdgePoints;
     }
+    res.nRejected = oe.nGaveUp;
+    const MoveOutcome& worst = oe;
+    if (worst.worstPoint != noLabel)
+    {
+        res.worstGaveUp = mesh.points[worst.worstPoint];
+        res.worstGaveUpDistance = worst.worstDistance;
+        res.worstGaveUpRelative =
+            worst.worstDistance / std::max(cellSize[worst.worstPoint], VSMALL);
+    }
+
+    // The boundary points around the chains, which the moves may have left off the
+    // surface, go back onto it.
+    std::vector<label> seeds = corners;
+    seeds.insert(seeds.end(), edgePoints.begin(), edgePoints.end());
+    std::vector<char> nearChain(nP, 0);
+    for (label p : seeds) nearChain[p] = 1;
+    for (int ring = 0; ring < 2; ++ring)
+    {
+        std::vector<label> next;
+        for (label p : seeds)
+            for (label q : addr.boundaryPointPoints[p])
+                if (!nearChain[q]) next.push_back(q), nearChain[q] = 1;
+        seeds = next;
+    }
+    std::vector<label> back;
+    for (label p : addr.boundaryPoints)
+        if (nearChain[p] && !fixed[p]) back.push_back(p);
+    std::vector<Point> onSurface = mesh.points;
+    tbb::parallel_for(std::size_t(0), back.size(),
+                      [&](std::size_t i)
+                      { onSurface[back[i]] = onRegion.project(back[i], mesh.points[back[i]]); });
+    label nOff = 0;
+    for (label p : back) nOff += onSurface[p] != mesh.points[p];
+    // Short moves: one step and one retry.
+    FeatureCaptureOptions backOptions = options;
+    backOptions.nSteps = 1;
+    backOptions.nRetries = 1;
+    const MoveOutcome ob =
+        moveOntoTargets(mesh, addr, onRegion, back, onSurface, held, backOptions, geom);
+    res.nReprojected = nOff - ob.nGaveUp;
+    info() << "    feature chains: " << res.nCurves << " curves (" << res.nConcaveCurves
+           << " concave), " << fc.nodes.size() << " nodes; " << mc.nCapturedNodes << " nodes and "
+           << res.nChains << " curves found on the mesh; " << res.nCornerPoints + res.nEdgePoints
+           << " points snapped, " << res.nRejected << " gave up";
+    if (res.nRejected > 0)
+        info() << " (worst at (" << res.worstGaveUp.x() << ' ' << res.worstGaveUp.y() << ' '
+               << res.worstGaveUp.z() << "), " << res.worstGaveUpRelative
+               << " of the local cell size from its place)";
+    info() << "; " << res.nReprojected << " of " << nOff
+           << " points around them off their surface region put back on it\n";
     return res;
 }
 } // namespace pm

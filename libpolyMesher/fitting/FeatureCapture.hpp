@@ -1,12 +1,21 @@
 // FeatureCapture: after projection, bring the mesh boundary onto the feature edges and
-// corners of the surface (in the spirit of Juretić's method). The surface is split
-// into regions by its feature edges; each boundary face takes the region of the
-// triangle nearest its centre; a boundary point whose faces see two regions lies on
-// their border and goes to the nearest feature edge, one that sees three or more goes
-// to the nearest corner (one mesh point per corner). The border between regions on the
-// mesh is then a chain of mesh edges on the feature edge. Captured points are marked
-// fixed for the later smoothing. Moves go through SafeMove (refusals are counted).
-// Not done: sheets of prism cells (pillowing) for concave edges.
+// corners of the surface. The feature chains of the surface become curves between
+// nodes (corners, and three points cut into each closed loop); FeatureChains picks one
+// boundary point per node (corners first) and for every curve a simple path of boundary
+// mesh edges close to it, so each region border on the mesh is a chain of mesh edges by
+// construction. The chain points go onto their curve in their order along it (no two
+// to one place), the node points onto their nodes, together, in steps: each step goes
+// through SafeMove with the neighbourhood following (the displacement carried, fading,
+// into a few interior layers and two boundary rings kept on their own surface region),
+// then the boundary around the chains spreads out on its regions (boundary Laplacian),
+// a band of cells is smoothed and faces pushed beyond the fitting's quality bound are
+// blended back. Points held back retry with a wider neighbourhood; those that still
+// cannot reach their place give up, counted and logged (the worst one's place). The
+// boundary points around the chains then go back onto their regions. Captured points
+// are marked fixed for the later smoothing.
+// Weak: concave edges, where the template stays a cell or more away from the edge and
+// a chain cannot get there without sheets of prism cells (pillowing, not done); the
+// chain search only avoids edges between two boundary faces of one cell there.
 #pragma once
 
 #include <vector>
@@ -14,6 +23,7 @@
 #include "fitting/CellGeometry.hpp"
 #include "fitting/MeshAddressing.hpp"
 #include "fitting/NearestSurface.hpp"
+#include "fitting/QualityGuard.hpp"
 #include "fitting/SafeMove.hpp"
 
 namespace pm
@@ -21,10 +31,17 @@ namespace pm
 struct FeatureCaptureOptions
 {
     double featureAngle = 45.0;   // degrees between triangle normals
-    double maxSnapDistance = 1.0; // times the local boundary edge length
+    double maxSnapDistance = 3.0; // corner to mesh point, times the local cell size
     int nSteps = 3;               // partial moves onto the features, each followed by smoothing
     int nBandLayers = 8;          // layers of cells around the captured points that are smoothed
+    int nRelaxRings = 3;          // boundary rings around the chains spread out after each step
+    int nRelaxIterations = 2;     // of that boundary Laplacian per step
+    int nRetries = 3;             // for held-back points, each with a wider neighbourhood moving
     SafeMoveOptions safe;
+    // After each step, faces worse than this (and than before the step) move back.
+    // Non-orthogonality 5 degrees inside the fitting's last guard (65), so later stages
+    // have room; skewness at its bound (3: tighter leaves box corners uncaptured).
+    QualityGuardOptions stepGuard{60.0, 3.0, 200};
 };
 
 struct FeatureCaptureResult
@@ -34,7 +51,14 @@ struct FeatureCaptureResult
     label nRegions = 0;
     label nCornerPoints = 0;
     label nEdgePoints = 0;
-    label nRejected = 0; // captures refused by the validity check
+    label nRejected = 0;               // points that gave up (held back by the validity check)
+    label nCurves = 0;                 // feature curves between nodes
+    label nConcaveCurves = 0;          // of them concave seen from the mesh
+    label nChains = 0;                 // curves followed by a chain of mesh edges
+    label nReprojected = 0;            // boundary points around the chains put back on their region
+    Point worstGaveUp = Point::Zero(); // the point farthest from its place among those
+    double worstGaveUpDistance = 0.0;
+    double worstGaveUpRelative = 0.0; // over the local cell size
 };
 
 FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
@@ -51,6 +75,7 @@ struct SurfaceFeatures
 {
     std::vector<std::array<label, 2>> edges;
     std::vector<label> corners;
+    std::vector<std::vector<label>> chains; // surface points along each chain (FeatureEdges)
     std::vector<label> triangleRegion;
     label nRegions = 0;
 };

@@ -73,10 +73,9 @@ TEST(FeatureCapture, RotatedBlockOntoSharpBoxStaysValid)
     EXPECT_LT(r.distance.maxRelativeDistance, 0.05);
 }
 
-// The acceptance bar (every feature edge followed by mesh edges, every corner by a
-// point) is not met yet: region borders on the mesh zigzag and the validity check
-// refuses part of the moves. Run with --gtest_also_run_disabled_tests to see the gap.
-TEST(FeatureCapture, DISABLED_RotatedBlockOntoSharpBoxFollowsEveryEdge)
+// The acceptance bar: every feature edge followed by mesh edges, every corner by a
+// point, after the whole fitting (the later smoothing keeps the captured points).
+TEST(FeatureCapture, RotatedBlockOntoSharpBoxFollowsEveryEdge)
 {
     PolyMesh m;
     const BoundaryFitterResult r = fitRotatedBlock(m);

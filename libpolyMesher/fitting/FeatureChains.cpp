@@ -1,0 +1,440 @@
+#include "fitting/FeatureChains.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <queue>
+#include <tuple>
+#include <unordered_map>
+
+#include "fitting/NearestSurface.hpp"
+
+namespace pm
+{
+double FeatureCurve::nearestParameter(const Point& p, double& distance) const
+{
+    double best = GREAT, bestS = 0.0;
+    for (std::size_t i = 0; i + 1 < points.size(); ++i)
+    {
+        const Vector d = points[i + 1] - points[i];
+        const double l2 = d.squaredNorm();
+        const double t = l2 > VSMALL ? std::clamp((p - points[i]).dot(d) / l2, 0.0, 1.0) : 0.0;
+        const double dist = (points[i] + t * d - p).norm();
+        if (dist < best)
+        {
+            best = dist;
+            bestS = arcLength[i] + t * (arcLength[i + 1] - arcLength[i]);
+        }
+    }
+    distance = best;
+    return bestS;
+}
+
+Point FeatureCurve::at(double s) const
+{
+    if (points.size() < 2 || s <= 0.0) return points.front();
+    if (s >= length()) return points.back();
+    const auto it = std::upper_bound(arcLength.begin(), arcLength.end(), s);
+    const std::size_t i = std::min<std::size_t>(it - arcLength.begin(), points.size() - 1) - 1;
+    const double l = arcLength[i + 1] - arcLength[i];
+    const double t = l > VSMALL ? (s - arcLength[i]) / l : 0.0;
+    return points[i] + t * (points[i + 1] - points[i]);
+}
+
+FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains)
+{
+    FeatureCurves fc;
+    // Triangles of each edge, for the convexity of the curves.
+    std::map<std::pair<label, label>, std::vector<label>> edgeTris;
+    for (label t = 0; t < s.nTriangles(); ++t)
+    {
+        const auto& tr = s.triangles[t];
+        for (int k = 0; k < 3; ++k) edgeTris[std::minmax(tr[k], tr[(k + 1) % 3])].push_back(t);
+    }
+    auto normal = [&](label t)
+    {
+        const auto& tr = s.triangles[t];
+        return Vector((s.points[tr[1]] - s.points[tr[0]]).cross(s.points[tr[2]] - s.points[tr[0]]));
+    };
+    auto centre = [&](label t)
+    {
+        const auto& tr = s.triangles[t];
+        return Point((s.points[tr[0]] + s.points[tr[1]] + s.points[tr[2]]) / 3.0);
+    };
+    std::map<label, label> nodeOf; // surface point -> node
+    auto node = [&](label sp)
+    {
+        auto it = nodeOf.find(sp);
+        if (it != nodeOf.end()) return it->second;
+        fc.nodes.push_back(s.points[sp]);
+        const label n = static_cast<label>(fc.nodes.size()) - 1;
+        nodeOf[sp] = n;
+        return n;
+    };
+    auto addCurve = [&](const std::vector<label>& sp, std::size_t from, std::size_t to)
+    {
+        FeatureCurve c;
+        int nConcave = 0, nConvex = 0;
+        for (std::size_t i = from; i <= to; ++i)
+        {
+            c.points.push_back(s.points[sp[i]]);
+            c.arcLength.push_back(i == from ? 0.0
+                                            : c.arcLength.back() +
+                                                  (s.points[sp[i]] - s.points[sp[i - 1]]).norm());
+            if (i == from) continue;
+            const auto it = edgeTris.find(std::minmax(sp[i - 1], sp[i]));
+            if (it == edgeTris.end() || it->second.size() != 2) continue;
+            const label t1 = it->second[0], t2 = it->second[1];
+            // Outward normals: the meshed side is behind them; the edge is concave from
+            // there when each triangle lies in front of the other's plane.
+            const double side = (centre(t2) - centre(t1)).dot(normal(t1));
+            if (side > 0)
+                ++nConcave;
+            else if (side < 0)
+                ++nConvex;
+        }
+        c.concave = nConcave > nConvex;
+        c.startNode = node(sp[from]);
+        c.endNode = node(sp[to]);
+        fc.nConcave += c.concave;
+        fc.curves.push_back(std::move(c));
+    };
+    for (const std::vector<label>& sp : chains)
+    {
+        if (sp.size() < 2) continue;
+        const bool closed = sp.front() == sp.back();
+        if (!closed)
+        {
+            addCurve(sp, 0, sp.size() - 1);
+            continue;
+        }
+        // A closed loop is cut at three points spread along it (a loop needs at least
+        // three mesh edges; each piece then runs between two distinct nodes).
+        std::vector<double> arc{0.0};
+        for (std::size_t i = 1; i < sp.size(); ++i)
+            arc.push_back(arc.back() + (s.points[sp[i]] - s.points[sp[i - 1]]).norm());
+        const std::size_t n = sp.size() - 1;
+        if (n < 3) continue;
+        std::size_t cut[4] = {0, 0, 0, n};
+        for (int k = 1; k <= 2; ++k)
+        {
+            const double want = arc.back() * k / 3.0;
+            std::size_t best = cut[k - 1] + 1;
+            for (std::size_t i = best; i + (3 - k) <= n; ++i)
+                if (std::abs(arc[i] - want) < std::abs(arc[best] - want)) best = i;
+            cut[k] = best;
+        }
+        for (int k = 0; k < 3; ++k) addCurve(sp, cut[k], cut[k + 1]);
+    }
+    return fc;
+}
+
+MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& addr,
+                                 const FeatureCurves& fc, const std::vector<double>& size,
+                                 const std::vector<int>& pointRegions,
+                                 const FeatureChainOptions& options)
+{
+    MeshFeatureChains res;
+    const label nN = static_cast<label>(fc.nodes.size());
+    const label nP = mesh.nPoints();
+    res.nodePoint.assign(nN, noLabel);
+    res.chains.resize(fc.curves.size());
+
+    // Nodes: globally nearest pairs first, one mesh point per node. Where three or
+    // more curves meet, a corner of a cell with three or more boundary faces there
+    // comes first (any other point would leave that cell with faces on one side only,
+    // flattened), and a point whose faces lie on fewer than three surface regions is
+    // taken as half a cell farther.
+    std::vector<int> nodeDegree(nN, 0);
+    for (const FeatureCurve& c : fc.curves) ++nodeDegree[c.startNode], ++nodeDegree[c.endNode];
+    std::vector<char> cellCorner(nP, 0);
+    for (label p : addr.boundaryPoints)
+    {
+        const auto bf = addr.pointBoundaryFaces[p];
+        for (std::size_t i = 0; i < bf.size() && !cellCorner[p]; ++i)
+        {
+            int k = 0;
+            for (label f : bf) k += mesh.owner[f] == mesh.owner[bf[i]];
+            cellCorner[p] = k >= 3;
+        }
+    }
+    std::vector<std::tuple<int, double, label, label>> pairs; // tier, rank, node, point
+    // The nodes binned on grids whose spacing 2^e is the power of two above a point's
+    // snap radius, one grid per e, built when first needed: a point looks at the 27
+    // grid cells around it, not at every node (motorBike: 37 k nodes, 160 k points).
+    // Keys are hashed, so a collision only adds candidates the distance test drops.
+    std::map<int, std::unordered_map<std::uint64_t, std::vector<label>>> grids;
+    auto cellKey = [](std::int64_t i, std::int64_t j, std::int64_t k)
+    {
+        return static_cast<std::uint64_t>(i) * 73856093u ^
+               static_cast<std::uint64_t>(j) * 19349663u ^
+               static_cast<std::uint64_t>(k) * 83492791u;
+    };
+    for (label p : addr.boundaryPoints)
+    {
+        const double r = options.maxSnapDistance * size[p];
+        if (!(r > 0.0)) continue;
+        int e = 0;
+        std::frexp(r, &e);
+        const double h = std::ldexp(1.0, e);
+        auto [grid, fresh] = grids.try_emplace(e);
+        if (fresh)
+        {
+            for (label n = 0; n < nN; ++n)
+            {
+                const Point& x = fc.nodes[n];
+                grid->second[cellKey(static_cast<std::int64_t>(std::floor(x[0] / h)),
+                                     static_cast<std::int64_t>(std::floor(x[1] / h)),
+                                     static_cast<std::int64_t>(std::floor(x[2] / h)))]
+                    .push_back(n);
+            }
+        }
+        const Point& x = mesh.points[p];
+        const std::int64_t ci = static_cast<std::int64_t>(std::floor(x[0] / h));
+        const std::int64_t cj = static_cast<std::int64_t>(std::floor(x[1] / h));
+        const std::int64_t ck = static_cast<std::int64_t>(std::floor(x[2] / h));
+        for (std::int64_t di = -1; di <= 1; ++di)
+            for (std::int64_t dj = -1; dj <= 1; ++dj)
+                for (std::int64_t dk = -1; dk <= 1; ++dk)
+                {
+                    const auto cell = grid->second.find(cellKey(ci + di, cj + dj, ck + dk));
+                    if (cell == grid->second.end()) continue;
+                    for (label n : cell->second)
+                    {
+                        const double d = (x - fc.nodes[n]).norm();
+                        if (d > r) continue;
+                        const bool few =
+                            !pointRegions.empty() && pointRegions[p] < 3 && nodeDegree[n] >= 3;
+                        const int tier = nodeDegree[n] >= 3 && cellCorner[p] ? 0 : 1;
+                        pairs.emplace_back(tier, d + (few ? 0.5 * size[p] : 0.0), n, p);
+                    }
+                }
+    }
+    // A node may sit in several colliding cells: each (node, point) once.
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    std::vector<char> taken(nP, 0);
+    for (const auto& [tier, d, n, p] : pairs)
+    {
+        if (res.nodePoint[n] != noLabel || taken[p]) continue;
+        res.nodePoint[n] = p;
+        taken[p] = 1;
+        ++res.nCapturedNodes;
+    }
+
+    // Curves: shortest paths, the longest curves first (they have the most to lose).
+    std::vector<label> order(fc.curves.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<label>(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](label a, label b)
+                     { return fc.curves[a].length() > fc.curves[b].length(); });
+    std::vector<char> used(nP, 0); // points of chains found so far, and node points
+    for (label n = 0; n < nN; ++n)
+        if (res.nodePoint[n] != noLabel) used[res.nodePoint[n]] = 1;
+    auto edgeOfOneCell = [&](label p, label q)
+    {
+        label owners[4];
+        int k = 0;
+        for (label f : addr.pointBoundaryFaces[p])
+        {
+            const auto qf = addr.pointBoundaryFaces[q];
+            if (!std::binary_search(qf.begin(), qf.end(), f)) continue;
+            if (k < 4) owners[k++] = mesh.owner[f];
+        }
+        return k == 2 && owners[0] == owners[1];
+    };
+    // A turn p-q-r of a chain round a boundary face of at most four corners would leave
+    // that face with three points on the curve (flat or folded once snapped).
+    auto turnsRoundSmallFace = [&](label p, label q, label r)
+    {
+        const auto fp = addr.pointBoundaryFaces[p], fr = addr.pointBoundaryFaces[r];
+        for (label f : addr.pointBoundaryFaces[q])
+        {
+            if (mesh.face(f).size() > 4) continue;
+            if (std::binary_search(fp.begin(), fp.end(), f) &&
+                std::binary_search(fr.begin(), fr.end(), f))
+                return true;
+        }
+        return false;
+    };
+    // Dijkstra over directed boundary edges (state e: the edge p -> q at position e of
+    // boundaryPointPoints), so the cost of a turn can depend on the edge before.
+    const CsrList& bpp = addr.boundaryPointPoints;
+    const std::size_t nE = bpp.list.size();
+    std::vector<double> cost(nE, GREAT), dist(nP, -1.0);
+    std::vector<label> from(nE, noLabel);
+    std::vector<label> rowOf(nE);
+    for (label p = 0; p < bpp.size(); ++p)
+        for (label e = bpp.offsets[p]; e < bpp.offsets[p + 1]; ++e) rowOf[e] = p;
+    std::vector<label> touchedPoints, touchedEdges;
+    // Rounds: the curves that found no path (their way blocked by chains found before)
+    // go first in the next round; the round with the most chains is kept.
+    MeshFeatureChains bestRes;
+    for (int round = 0; round < 3; ++round)
+    {
+        res.chains.assign(fc.curves.size(), {});
+        res.nCapturedCurves = 0;
+        std::fill(used.begin(), used.end(), 0);
+        for (label n = 0; n < nN; ++n)
+            if (res.nodePoint[n] != noLabel) used[res.nodePoint[n]] = 1;
+        for (label ci : order)
+        {
+            const FeatureCurve& curve = fc.curves[ci];
+            // Directions of the curve at its two ends, for the first and last edges.
+            const Vector startDir =
+                (curve.at(
+                     std::min(curve.length(),
+                              1e-3 * curve.length() + size[res.nodePoint[curve.startNode] == noLabel
+                                                               ? 0
+                                                               : res.nodePoint[curve.startNode]])) -
+                 curve.points.front())
+                    .normalized();
+            const Vector endDir =
+                (curve.at(
+                     std::max(0.0, curve.length() - size[res.nodePoint[curve.endNode] == noLabel
+                                                             ? 0
+                                                             : res.nodePoint[curve.endNode]])) -
+                 curve.points.back())
+                    .normalized();
+            const label a = res.nodePoint[curve.startNode], b = res.nodePoint[curve.endNode];
+            if (a == noLabel || b == noLabel || a == b) continue;
+            // Wider corridors when a narrow one holds no path (rounded corners put the node
+            // points far from the curve), up to the node reach: a chain never wanders off.
+            for (double corridor :
+                 {options.corridor, 2.0 * options.corridor, options.maxSnapDistance})
+            {
+                auto distanceOf = [&](label p)
+                {
+                    if (dist[p] < 0.0)
+                    {
+                        double d;
+                        curve.nearestParameter(mesh.points[p], d);
+                        dist[p] = d;
+                        touchedPoints.push_back(p);
+                    }
+                    return dist[p];
+                };
+                // Cost of the edge p -> q alone, or GREAT when it may not be used.
+                auto edgeCost = [&](label p, label q)
+                {
+                    if (q != b && used[q]) return GREAT;
+                    const double dq = distanceOf(q);
+                    if (dq > corridor * size[q] && q != b) return GREAT;
+                    const double h = std::max(0.5 * (size[p] + size[q]), VSMALL);
+                    const double dm = 0.5 * (distanceOf(p) + dq) / h;
+                    double w = (mesh.points[q] - mesh.points[p]).norm() *
+                               (1.0 + options.distanceWeight * dm * dm);
+                    // An edge between two boundary faces of one cell: along a convex curve
+                    // that cell is the corner cell and wants it; along a concave one the
+                    // cell would be pinched round the curve.
+                    if (edgeOfOneCell(p, q)) w *= curve.concave ? 4.0 : 0.25;
+                    // Leaving or reaching a node, an edge along the curve (so it does not take
+                    // the way of another curve of that node).
+                    const Vector e = (mesh.points[q] - mesh.points[p]).normalized();
+                    if (p == a) w *= 2.0 - e.dot(startDir);
+                    if (q == b) w *= 2.0 + e.dot(endDir);
+                    return w;
+                };
+                using Item = std::pair<double, label>;
+                std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+                auto relax = [&](label e, double c, label prev)
+                {
+                    if (c >= cost[e]) return;
+                    if (cost[e] == GREAT) touchedEdges.push_back(e);
+                    cost[e] = c;
+                    from[e] = prev;
+                    queue.push({c, e});
+                };
+                for (label e = bpp.offsets[a]; e < bpp.offsets[a + 1]; ++e)
+                {
+                    const double w = edgeCost(a, bpp.list[e]);
+                    if (w < GREAT) relax(e, w, noLabel);
+                }
+                label last = noLabel;
+                while (!queue.empty())
+                {
+                    const auto [c, e] = queue.top();
+                    queue.pop();
+                    if (c > cost[e]) continue;
+                    const label p = rowOf[e], q = bpp.list[e];
+                    if (q == b)
+                    {
+                        last = e;
+                        break;
+                    }
+                    const double h = std::max(size[q], VSMALL);
+                    for (label e2 = bpp.offsets[q]; e2 < bpp.offsets[q + 1]; ++e2)
+                    {
+                        const label r = bpp.list[e2];
+                        if (r == p) continue;
+                        double w = edgeCost(q, r);
+                        if (w == GREAT) continue;
+                        if (turnsRoundSmallFace(p, q, r)) w += 10.0 * h;
+                        relax(e2, c + w, e);
+                    }
+                }
+                if (last != noLabel)
+                {
+                    std::vector<label> path{b};
+                    for (label e = last; e != noLabel; e = from[e]) path.push_back(rowOf[e]);
+                    std::reverse(path.begin(), path.end());
+                    // A path may pass a point twice only through a loop, which is never
+                    // cheaper; kept simple by construction of the costs.
+                    for (label p : path) used[p] = 1;
+                    res.chains[ci] = std::move(path);
+                    ++res.nCapturedCurves;
+                }
+                for (label p : touchedPoints) dist[p] = -1.0;
+                for (label e : touchedEdges)
+                {
+                    cost[e] = GREAT;
+                    from[e] = noLabel;
+                }
+                touchedPoints.clear();
+                touchedEdges.clear();
+                if (last != noLabel) break;
+            }
+        }
+        if (round == 0 || res.nCapturedCurves > bestRes.nCapturedCurves) bestRes = res;
+        if (bestRes.nCapturedCurves == static_cast<label>(fc.curves.size())) break;
+        std::stable_partition(order.begin(), order.end(),
+                              [&](label ci) { return res.chains[ci].empty(); });
+    }
+    return bestRes;
+}
+
+std::vector<Point> snapTargets(const PolyMesh& mesh, const FeatureCurve& curve,
+                               const std::vector<label>& chain)
+{
+    const std::size_t n = chain.size();
+    std::vector<double> s(n);
+    const double L = curve.length();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        double d;
+        s[i] = curve.nearestParameter(mesh.points[chain[i]], d);
+    }
+    s.front() = 0.0;
+    s.back() = L;
+    // In order along the curve with a least gap; where the projections are out of order
+    // (a chain longer than the curve warrants), spacing by the chain's own edge lengths.
+    const double gap = 0.25 * L / std::max<std::size_t>(n - 1, 1);
+    for (std::size_t i = 1; i + 1 < n; ++i) s[i] = std::max(s[i], s[i - 1] + gap);
+    for (std::size_t i = n - 1; i-- > 1;) s[i] = std::min(s[i], s[i + 1] - gap);
+    bool ordered = true;
+    for (std::size_t i = 1; i < n; ++i) ordered = ordered && s[i] > s[i - 1];
+    if (!ordered)
+    {
+        std::vector<double> cum(n, 0.0);
+        for (std::size_t i = 1; i < n; ++i)
+            cum[i] = cum[i - 1] + (mesh.points[chain[i]] - mesh.points[chain[i - 1]]).norm();
+        for (std::size_t i = 0; i < n; ++i) s[i] = cum.back() > 0 ? L * cum[i] / cum.back() : 0;
+    }
+    std::vector<Point> out(n);
+    for (std::size_t i = 0; i < n; ++i) out[i] = curve.at(s[i]);
+    out.front() = curve.points.front();
+    out.back() = curve.points.back();
+    return out;
+}
+} // namespace pm

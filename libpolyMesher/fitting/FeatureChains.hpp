@@ -1,0 +1,74 @@
+// FeatureChains: which mesh edges follow which surface feature curve. The feature
+// chains of the surface become curves between nodes (the corners, and three points on
+// every closed loop); each node takes one boundary point of the mesh (globally nearest
+// pairs first, one point per node; at a corner of three or more curves a cell corner
+// or a point seeing three surface regions comes first), then each curve takes the
+// cheapest path of boundary mesh edges between its two node points (Dijkstra over
+// directed edges, so a turn can be priced): through a corridor around the curve,
+// widened when it holds no path; an edge costs its length times 1 + w (d / h)^2 for its
+// distance d from the curve; a turn round a boundary face of at most four corners
+// (which would leave it flat once snapped) costs ten cells more; an edge between two
+// boundary faces of one cell is cheap along a convex curve (that cell is the corner
+// cell) and dear along a concave one (it would be pinched). Chains never share points
+// except at nodes (so they cannot cross), and curves left without a path go first in a
+// second round. The chain points are then snapped onto the curve in their order along
+// it (snapTargets).
+#pragma once
+
+#include <vector>
+
+#include "fitting/MeshAddressing.hpp"
+#include "surface/TriSurface.hpp"
+
+namespace pm
+{
+// A surface feature curve: a polyline between two nodes.
+struct FeatureCurve
+{
+    std::vector<Point> points;
+    std::vector<double> arcLength; // cumulative, arcLength[0] = 0
+    label startNode = noLabel, endNode = noLabel;
+    bool concave = false; // seen from the meshed side (most of its edges)
+    double length() const { return arcLength.empty() ? 0.0 : arcLength.back(); }
+    // Nearest point and its arc length.
+    double nearestParameter(const Point& p, double& distance) const;
+    Point at(double s) const;
+};
+
+struct FeatureCurves
+{
+    std::vector<Point> nodes;
+    std::vector<FeatureCurve> curves;
+    label nConcave = 0;
+};
+
+// From the feature chains of s (the surface points along each chain) and its triangles.
+FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains);
+
+struct FeatureChainOptions
+{
+    double maxSnapDistance = 3.0; // node to mesh point, times the local size
+    double corridor = 1.0;        // curve to chain points, times the local size
+    double distanceWeight = 20.0; // edge cost: length * (1 + w * (distance / size)^2)
+};
+
+struct MeshFeatureChains
+{
+    std::vector<label> nodePoint;           // mesh point per node (noLabel: not found)
+    std::vector<std::vector<label>> chains; // per curve: mesh points start..end (empty: none)
+    label nCapturedNodes = 0;
+    label nCapturedCurves = 0;
+};
+
+// size: local (cell) size per mesh point; pointRegions: per mesh point, how many
+// surface regions its boundary faces lie on (may be empty: not used).
+MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& addr,
+                                 const FeatureCurves& curves, const std::vector<double>& size,
+                                 const std::vector<int>& pointRegions,
+                                 const FeatureChainOptions& options = {});
+
+// Positions on the curve for the points of a chain, in its order and strictly
+// increasing along it (ends on the curve's ends).
+std::vector<Point> snapTargets(const PolyMesh& mesh, const FeatureCurve& curve,
+                               const std::vector<label>& chain);
+} // namespace pm

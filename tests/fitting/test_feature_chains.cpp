@@ -1,0 +1,151 @@
+// Feature chains and capture on surfaces made in memory: the box (convex edges), the
+// box with cylindrical through-holes (convex edges, hole rims as closed loops), checked
+// by sampling every feature curve for mesh edges lying on it.
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "TestMeshes.hpp"
+#include "fitting/BoundaryFitter.hpp"
+#include "fitting/CellGeometry.hpp"
+#include "fitting/FeatureChains.hpp"
+#include "surface/FeatureEdges.hpp"
+
+using namespace pm;
+
+namespace
+{
+// Samples of curve (polyline) not covered by a boundary mesh edge whose two ends lie on
+// the curve within tol (and that runs along it).
+int uncoveredOnCurve(const PolyMesh& m, const MeshAddressing& addr, const FeatureCurve& c,
+                     double tol, int nSamples = 40)
+{
+    std::vector<std::pair<double, double>> spans;
+    for (label p : addr.boundaryPoints)
+    {
+        double dp;
+        const double sp = c.nearestParameter(m.points[p], dp);
+        if (dp > tol) continue;
+        for (label q : addr.boundaryPointPoints[p])
+        {
+            double dq;
+            if (q < p) continue;
+            const double sq = c.nearestParameter(m.points[q], dq);
+            if (dq > tol) continue;
+            // The edge's middle on the curve too (a chord across a bend is not on it).
+            double dm;
+            c.nearestParameter(0.5 * (m.points[p] + m.points[q]), dm);
+            const double len = (m.points[p] - m.points[q]).norm();
+            if (dm > tol + 0.05 * len) continue;
+            spans.emplace_back(std::min(sp, sq), std::max(sp, sq));
+        }
+    }
+    int uncovered = 0;
+    for (int i = 1; i < nSamples; ++i)
+    {
+        const double s = c.length() * i / nSamples;
+        bool covered = false;
+        for (auto [lo, hi] : spans) covered = covered || (s >= lo - 1e-9 && s <= hi + 1e-9);
+        uncovered += !covered;
+    }
+    return uncovered;
+}
+} // namespace
+
+TEST(FeatureCurves, BoxHasTwelveConvexCurvesBetweenEightNodes)
+{
+    const TriSurface box = test::boxSurface(4, 1.0, false);
+    const FeatureEdges fe = findFeatureEdges(box);
+    const FeatureCurves fc = featureCurves(box, fe.chains);
+    EXPECT_EQ(fc.nodes.size(), 8u);
+    ASSERT_EQ(fc.curves.size(), 12u);
+    EXPECT_EQ(fc.nConcave, 0);
+    for (const FeatureCurve& c : fc.curves) EXPECT_NEAR(c.length(), 2.0, 1e-12);
+}
+
+TEST(FeatureCurves, NearestParameterAndPointAlongAPolyline)
+{
+    FeatureCurve c;
+    c.points = {Point(0, 0, 0), Point(1, 0, 0), Point(1, 2, 0)};
+    c.arcLength = {0.0, 1.0, 3.0};
+    double d;
+    EXPECT_NEAR(c.nearestParameter(Point(0.5, 0.3, 0), d), 0.5, 1e-12);
+    EXPECT_NEAR(d, 0.3, 1e-12);
+    EXPECT_NEAR(c.nearestParameter(Point(1.5, 1.0, 0), d), 2.0, 1e-12);
+    EXPECT_NEAR(d, 0.5, 1e-12);
+    EXPECT_TRUE(c.at(2.0).isApprox(Point(1, 1, 0)));
+    EXPECT_TRUE(c.at(-1.0).isApprox(Point(0, 0, 0)));
+    EXPECT_TRUE(c.at(5.0).isApprox(Point(1, 2, 0)));
+}
+
+// On a structured block whose boundary is the box itself, the chains are the block's
+// edges: straight lines of mesh edges, each point used by at most one chain.
+TEST(FeatureChains, OnAnAlignedBlockTheChainsAreTheBlockEdges)
+{
+    const PolyMesh m = test::hexBlock(6, -1.0, 1.0);
+    const MeshAddressing addr(m);
+    const TriSurface box = test::boxSurface(3, 1.0, false);
+    const FeatureCurves fc = featureCurves(box, findFeatureEdges(box).chains);
+    std::vector<double> size(m.nPoints(), 1.0 / 3.0);
+    const MeshFeatureChains mc = findMeshChains(m, addr, fc, size, {});
+    EXPECT_EQ(mc.nCapturedNodes, 8);
+    EXPECT_EQ(mc.nCapturedCurves, 12);
+    std::vector<int> uses(m.nPoints(), 0);
+    for (std::size_t c = 0; c < fc.curves.size(); ++c)
+    {
+        ASSERT_EQ(mc.chains[c].size(), 7u) << "curve " << c;
+        for (std::size_t i = 0; i < mc.chains[c].size(); ++i)
+        {
+            double d;
+            fc.curves[c].nearestParameter(m.points[mc.chains[c][i]], d);
+            EXPECT_LT(d, 1e-12);
+            if (i > 0 && i + 1 < mc.chains[c].size()) ++uses[mc.chains[c][i]];
+        }
+        const std::vector<Point> t = snapTargets(m, fc.curves[c], mc.chains[c]);
+        for (std::size_t i = 0; i < t.size(); ++i)
+            EXPECT_LT((t[i] - m.points[mc.chains[c][i]]).norm(), 1e-12);
+    }
+    for (label p = 0; p < m.nPoints(); ++p) EXPECT_LE(uses[p], 1);
+}
+
+namespace
+{
+int uncoveredOnAllCurves(const PolyMesh& m, const TriSurface& s, double relTol)
+{
+    const MeshAddressing addr(m);
+    const std::vector<double> size = boundaryPointSize(m, addr);
+    double meanSize = 0.0;
+    for (label p : addr.boundaryPoints) meanSize += size[p];
+    meanSize /= std::max<std::size_t>(addr.boundaryPoints.size(), 1);
+    const FeatureCurves fc = featureCurves(s, findFeatureEdges(s).chains);
+    int total = 0;
+    for (std::size_t c = 0; c < fc.curves.size(); ++c)
+    {
+        const int u = uncoveredOnCurve(m, addr, fc.curves[c], relTol * meanSize);
+        EXPECT_EQ(u, 0) << "curve " << c << " from " << fc.curves[c].points.front().transpose()
+                        << " to " << fc.curves[c].points.back().transpose();
+        total += u;
+    }
+    return total;
+}
+} // namespace
+
+TEST(FeatureCapture, RotatedBlockCaptureAloneFollowsEveryEdge)
+{
+    PolyMesh m = test::hexBlock(10, -1.05, 1.05);
+    const Eigen::Matrix3d rot =
+        (Eigen::AngleAxisd(0.15, Vector::UnitZ()) * Eigen::AngleAxisd(0.1, Vector::UnitX()))
+            .toRotationMatrix();
+    for (Point& p : m.points) p = rot * p;
+    const TriSurface box = test::boxSurface(4, 1.0, false);
+    BruteForceNearest nearest(box);
+    const MeshAddressing addr(m);
+    FittingGeometry geom(m, addr);
+    projectBoundary(m, addr, nearest, {}, ProjectionOptions{}, geom);
+    std::vector<char> fixed(m.nPoints(), 0);
+    const FeatureCaptureResult r = captureFeatures(m, addr, nearest, fixed, {}, geom);
+    EXPECT_EQ(r.nCornerPoints, 8);
+    EXPECT_EQ(r.nRejected, 0);
+    EXPECT_EQ(meshStats(m, addr, geom).nInvertedTets, 0);
+    EXPECT_EQ(uncoveredOnAllCurves(m, box, 1e-6), 0);
+}
