@@ -1,0 +1,283 @@
+// Tolerance of bad geometry: surfaces made dirty on purpose from clean ones, each defect on
+// its own (tutorials/dirtyAssembly mixes mild ones in one case), meshed by polyMesher and
+// judged by OpenFOAM's checkMesh (our own when OpenFOAM is absent). Besides "Mesh OK" the
+// mesh volume is compared with the volume known on paper: a hole that leaked, a region
+// chosen wrongly or a wall fitted to the wrong copy shows there.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "surface/SurfaceEdges.hpp"
+#include "surface/SurfaceIO.hpp"
+#include "surface/SurfacePrimitives.hpp"
+
+namespace fs = std::filesystem;
+using namespace pm;
+
+namespace
+{
+const fs::path binDir = PM_BIN_DIR;
+
+struct CommandResult
+{
+    int status = 0;
+    std::string output;
+};
+
+CommandResult run(const std::string& command)
+{
+    CommandResult r;
+    FILE* p = popen((command + " 2>&1").c_str(), "r");
+    if (!p) return {-1, "popen failed"};
+    char buffer[4096];
+    while (fgets(buffer, sizeof buffer, p)) r.output += buffer;
+    const int status = pclose(p);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
+}
+
+double figure(const std::string& log, const std::string& pattern)
+{
+    std::smatch m;
+    if (!std::regex_search(log, m, std::regex(pattern))) return -1;
+    return std::stod(m[1]);
+}
+
+// The volumes on paper are of the exact shapes; the triangulations lose a little.
+constexpr double sphereVolume(double r)
+{
+    return 4.0 / 3.0 * M_PI * r * r * r;
+}
+
+// A case in a directory of its own (tests run in parallel processes).
+fs::path writeCase(const std::string& name, const TriSurface& surface, const std::string& dict)
+{
+    const fs::path dir =
+        fs::temp_directory_path() / ("pm_dirty_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "system");
+    fs::create_directories(dir / "constant" / "triSurface");
+    writeSurface(dir / "constant" / "triSurface" / (name + ".stl"), surface);
+    std::ofstream(dir / "system" / "meshDict")
+        << "FoamFile { version 2.0; format ascii; class dictionary; object meshDict; }\n"
+        << "surfaceFile \"constant/triSurface/" << name << ".stl\";\n"
+        << dict << "\n";
+    // OpenFOAM's checkMesh needs a controlDict.
+    std::ofstream(dir / "system" / "controlDict")
+        << "FoamFile { version 2.0; format ascii; class dictionary; object controlDict; }\n"
+           "application simpleFoam; startFrom startTime; startTime 0; stopAt endTime;\n"
+           "endTime 1; deltaT 1; writeControl timeStep; writeInterval 1;\n";
+    return dir;
+}
+
+struct Judgement
+{
+    bool ok = false;
+    double volume = -1, maxNonOrth = -1, maxSkewness = -1;
+    std::string log;
+};
+
+// polyMesher, then checkMesh: OpenFOAM's if installed, ours otherwise.
+Judgement meshAndCheck(const fs::path& dir)
+{
+    Judgement j;
+    const CommandResult mesher = run((binDir / "polyMesher").string() + " -case " + dir.string());
+    EXPECT_EQ(mesher.status, 0) << mesher.output;
+    if (mesher.status != 0) return j;
+    const bool openFoam = fs::exists("/usr/bin/checkMesh");
+    const CommandResult check =
+        run(openFoam ? "WM_PROJECT_DIR=/usr/share/openfoam /usr/bin/checkMesh -case " + dir.string()
+                     : (binDir / "checkMesh").string() + " -case " + dir.string());
+    j.log = check.output;
+    j.ok = check.output.find("Mesh OK.") != std::string::npos;
+    j.volume = figure(check.output, "Total volume = ([0-9.eE+-]+)");
+    j.maxNonOrth = figure(check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)");
+    j.maxSkewness = figure(check.output, "Max skewness = ([0-9.eE+-]+)");
+    std::cout << "    " << dir.filename().string() << (openFoam ? " (OpenFOAM" : " (our")
+              << " checkMesh): " << (j.ok ? "Mesh OK" : "FAILED") << ", volume " << j.volume
+              << ", max non-orthogonality " << j.maxNonOrth << ", max skewness " << j.maxSkewness
+              << std::endl;
+    return j;
+}
+
+void expectValid(const Judgement& j, double expectedVolume, double relTol)
+{
+    EXPECT_TRUE(j.ok) << j.log;
+    EXPECT_NEAR(j.volume, expectedVolume, relTol * expectedVolume) << j.log;
+    EXPECT_GT(j.maxNonOrth, 0.0);
+    EXPECT_LT(j.maxNonOrth, 70.0) << j.log;
+    EXPECT_LT(j.maxSkewness, 4.0) << j.log;
+}
+
+// The largest extent of a connected set of open edges (one hole), by brute force.
+double largestHoleDiameter(const TriSurface& s, int* nHoles)
+{
+    const SurfaceEdges edges(s);
+    std::vector<std::array<label, 2>> open;
+    for (label e = 0; e < edges.nEdges(); ++e)
+        if (edges.nFaces(e) == 1) open.push_back(edges.edges[e]);
+    // Union of the open edges' points.
+    std::map<label, label> parent;
+    auto find = [&](label a)
+    {
+        while (parent[a] != a) a = parent[a] = parent[parent[a]];
+        return a;
+    };
+    for (const auto& e : open)
+    {
+        parent.try_emplace(e[0], e[0]);
+        parent.try_emplace(e[1], e[1]);
+        parent[find(e[0])] = find(e[1]);
+    }
+    std::map<label, std::vector<label>> holes;
+    for (const auto& [p, unused] : parent) holes[find(p)].push_back(p);
+    double largest = 0;
+    for (const auto& [root, pts] : holes)
+        for (label a : pts)
+            for (label b : pts) largest = std::max(largest, (s.points[a] - s.points[b]).norm());
+    *nHoles = static_cast<int>(holes.size());
+    return largest;
+}
+} // namespace
+
+// (a) A sphere with holes punched in it, each narrower than the cell size: the octree
+// seals them, the fitted boundary spans them and the volume is the sphere's.
+TEST(DirtySurfaces, HolesSmallerThanTheCellSize)
+{
+    const double cell = 0.1;
+    TriSurface s = makeSphere(Point(0, 0, 0), 1.0, 6, "wall");
+    punchHoles(s, 8, 0.025, 11);
+    int nHoles = 0;
+    const double diameter = largestHoleDiameter(s, &nHoles);
+    ASSERT_GE(nHoles, 6) << "the holes should be apart";
+    ASSERT_GT(diameter, 0.5 * cell);
+    ASSERT_LT(diameter, cell) << "the test wants holes smaller than the cell size";
+    const fs::path dir = writeCase("holes", s, "maxCellSize " + std::to_string(cell) + ";");
+    expectValid(meshAndCheck(dir), sphereVolume(1.0), 0.01);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// (a') Holes where the fitting has the least freedom: on a corner, across a sharp edge
+// and in the middle of a face of a box, each narrower than the cell size.
+TEST(DirtySurfaces, HolesOnCornersAndEdges)
+{
+    const double cell = 0.08;
+    TriSurface s = makeBox(Point(0, 0, 0), Point(1, 1, 1), 40, "box");
+    const std::vector<Point> holes = {Point(1, 1, 1), Point(0.5, 0, 0), Point(0, 0.3, 1),
+                                      Point(0.5, 0.5, 0), Point(1, 0.61, 0.37)};
+    std::vector<std::array<label, 3>> kept;
+    std::vector<label> keptPatch;
+    for (label t = 0; t < s.nTriangles(); ++t)
+    {
+        bool inHole = false;
+        for (const Point& h : holes) inHole = inHole || (s.centre(t) - h).norm() < 0.03;
+        if (inHole) continue;
+        kept.push_back(s.triangles[t]);
+        keptPatch.push_back(s.trianglePatch[t]);
+    }
+    s.triangles.swap(kept);
+    s.trianglePatch.swap(keptPatch);
+    int nHoles = 0;
+    const double diameter = largestHoleDiameter(s, &nHoles);
+    ASSERT_EQ(nHoles, int(holes.size()));
+    ASSERT_LT(diameter, cell) << "the test wants holes smaller than the cell size";
+    const fs::path dir = writeCase("boxHoles", s, "maxCellSize " + std::to_string(cell) + ";");
+    expectValid(meshAndCheck(dir), 1.0, 0.01);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// (b) Two overlapping spheres, the second one given twice (once exactly, once finer and
+// under another patch name): the domain is the union, walls inside it are ignored.
+TEST(DirtySurfaces, OverlappingDuplicateParts)
+{
+    TriSurface s = makeSphere(Point(0, 0, 0), 1.0, 5, "big");
+    appendSurface(s, makeSphere(Point(1.0, 0, 0), 0.6, 4, "small"));
+    appendSurface(s, makeSphere(Point(1.0, 0, 0), 0.6, 4, "small"));
+    appendSurface(s, makeSphere(Point(1.0, 0, 0), 0.6, 5, "smallCopy"));
+    // Union of the spheres: both volumes less the lens they share (centres d apart).
+    const double R = 1.0, r = 0.6, d = 1.0;
+    const double lens = M_PI * std::pow(R + r - d, 2) *
+                        (d * d + 2 * d * r - 3 * r * r + 2 * d * R + 6 * r * R - 3 * R * R) /
+                        (12 * d);
+    const fs::path dir = writeCase("overlap", s, "maxCellSize 0.1;");
+    expectValid(meshAndCheck(dir), sphereVolume(R) + sphereVolume(r) - lens, 0.015);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// (c) A small box stuck through the wall of a big one: a self-intersecting surface whose
+// inner part must not matter. The union has concave edges where the two meet.
+TEST(DirtySurfaces, SelfIntersectingAppendage)
+{
+    TriSurface s = makeBox(Point(0, 0, 0), Point(1, 1, 1), 4, "body");
+    appendSurface(s, makeBox(Point(0.7, 0.42, 0.38), Point(1.32, 0.62, 0.58), 2, "appendage"));
+    const double outside = 0.32 * 0.2 * 0.2;
+    const fs::path dir = writeCase("appendage", s, "maxCellSize 0.05;");
+    expectValid(meshAndCheck(dir), 1.0 + outside, 0.004);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// (d) External flow, a sphere in a far-field box, a third of all triangles flipped and no
+// locationInMesh: the orientation vote must still pick the fluid, not the sphere's inside.
+TEST(DirtySurfaces, FlippedTriangles)
+{
+    TriSurface s = makeBox(Point(-2, -2, -2), Point(2, 2, 2), 4, "farField");
+    TriSurface body = makeSphere(Point(0.1, 0.05, 0), 0.5, 5, "body");
+    flipAll(body); // normals out of the fluid: into the sphere
+    appendSurface(s, body);
+    flipRandomTriangles(s, 0.3, 5);
+    const fs::path dir =
+        writeCase("flipped", s, "maxCellSize 0.4;\nlocalRefinement { body { cellSize 0.1; } }");
+    expectValid(meshAndCheck(dir), 64.0 - sphereVolume(0.5), 0.005);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// (e) A real machined part polyMesher has never seen: OpenFOAM's flange (snappyHexMesh's
+// tutorial geometry), read by path, sharp convex and concave edges and small holes.
+TEST(DirtySurfaces, OpenFoamFlange)
+{
+    const fs::path flange = "/usr/share/doc/openfoam-examples/examples/resources/geometry/"
+                            "flange.stl.gz";
+    if (!fs::exists(flange)) GTEST_SKIP() << flange << " is absent (Debian openfoam-examples)";
+    const TriSurface s = readSurface(flange);
+    const fs::path dir = writeCase("flange", s, "maxCellSize 0.0012;");
+    // The flange's volume, from the divergence theorem on its (closed) surface.
+    double volume = 0;
+    for (label t = 0; t < s.nTriangles(); ++t)
+    {
+        const auto& tri = s.triangles[t];
+        volume += s.points[tri[0]].dot(s.points[tri[1]].cross(s.points[tri[2]])) / 6.0;
+    }
+    expectValid(meshAndCheck(dir), std::abs(volume), 0.02);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
+
+// (f) surfaceAddBox around a body whose normals all point the wrong way (into the fluid, as
+// a CAD export of the solid has them): the box it adds and the locationInMesh it prints
+// give the fluid, whatever the body's orientation.
+TEST(DirtySurfaces, FarFieldBoxAroundAnInsideOutBody)
+{
+    const fs::path dir = writeCase("addBox", makeSphere(Point(0, 0, 0), 0.5, 4, "body"),
+                                   "maxCellSize 0.3;\n"
+                                   "localRefinement { \"(?!farField).*\" { cellSize 0.075; } }");
+    const fs::path surface = dir / "constant" / "triSurface" / "addBox.stl";
+    const CommandResult add = run((binDir / "surfaceAddBox").string() + " " + surface.string() +
+                                  " " + surface.string() + " -margins 1");
+    ASSERT_EQ(add.status, 0) << add.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(add.output, m, std::regex("locationInMesh \\([^)]*\\);")))
+        << add.output;
+    std::ofstream(dir / "system" / "meshDict", std::ios::app) << m[0] << "\n";
+    // The box spans the sphere's bounding box plus one diameter on each side.
+    expectValid(meshAndCheck(dir), 27.0 - sphereVolume(0.5), 0.005);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
