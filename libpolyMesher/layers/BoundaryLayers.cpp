@@ -171,6 +171,9 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                           faceCentreAndArea(mesh, nI + b, c, boundaryArea[b]);
                       });
     int attemptsMade = 0;
+    // Each rebuild drops the faces around the prisms that failed; on curved walls the
+    // holes grow over many rebuilds before they close (sBend: 79), so the cap is loose.
+    constexpr int maxRebuilds = 100;
     for (int attempt = 0;; ++attempt)
     {
         attemptsMade = attempt;
@@ -285,7 +288,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         if (anyNoDirection)
         {
             nDropped += unlayerFacesAt(noDirection);
-            if (attempt >= 40 || nDropped > firstLayered / 3)
+            if (attempt >= maxRebuilds || nDropped > firstLayered / 3)
             {
                 return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
                               " faces have no clear inward direction or give invalid prisms");
@@ -643,7 +646,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             if (rebuild) break;
         }
         if (!rebuild) break;
-        if (attempt >= 40 || nDropped > firstLayered / 3)
+        if (attempt >= maxRebuilds || nDropped > firstLayered / 3)
         {
             return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
                           " faces give invalid prisms");
