@@ -56,18 +56,6 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         nStageBlended += g.nBlendedPoints;
         std::vector<Point>().swap(stageStart); // not needed until the next stage
     };
-    auto runOrthogonaliser = [&](const char* step, bool slideBoundary)
-    {
-        if (!options.orthogonalise) return;
-        t.reset();
-        OrthogonaliserOptions o = options.orthogonaliser;
-        o.slideBoundary = slideBoundary;
-        const OrthogonaliserResult r = orthogonalise(mesh, addr, fixed, o, &surface, geom);
-        info() << "    orthogonalising: " << r.nActivePoints << " points not orthogonal, "
-               << r.nMoved << " moves in " << r.nIterations << " iterations, " << r.nUndone
-               << " undone\n";
-        logStep(step, mesh, addr, geom, t);
-    };
     // The template is valid and of good quality: the quality guard falls back on it.
     std::vector<Point> ownReference;
     if (!options.templatePoints) ownReference = mesh.points;
@@ -117,7 +105,17 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";
         logStep("smoothing", mesh, addr, geom, t);
     }
-    runOrthogonaliser("orthogonalised", true);
+    if (options.orthogonalise)
+    {
+        t.reset();
+        OrthogonaliserOptions o = options.orthogonaliser;
+        o.slideBoundary = true;
+        const OrthogonaliserResult r = orthogonalise(mesh, addr, fixed, o, &surface, geom);
+        info() << "    orthogonalising: " << r.nActivePoints << " points not orthogonal, "
+               << r.nMoved << " moves in " << r.nIterations << " iterations, " << r.nUndone
+               << " undone\n";
+        logStep("orthogonalised", mesh, addr, geom, t);
+    }
     t.reset();
     const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);

@@ -39,8 +39,7 @@ struct BoundaryFitterOptions
     UntanglerOptions untangling;
     SmootherOptions smoothing = finalSmoothing(); // no face may get worse
     int nOptimisationCycles = 1;                  // smoothing + untangling rounds at the end
-    // Non-orthogonality lowered on the template (interior points) and after the cycles
-    // (boundary points sliding on the surface too).
+    // Non-orthogonality lowered after the cycles (boundary points slide on the surface).
     bool orthogonalise = true;
     OrthogonaliserOptions orthogonaliser;
     bool assignPatches = true;
