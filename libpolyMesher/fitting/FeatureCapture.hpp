@@ -13,9 +13,10 @@
 // cannot reach their place give up, counted and logged (the worst one's place). The
 // boundary points around the chains then go back onto their regions. Captured points
 // are marked fixed for the later smoothing.
-// Weak: concave edges, where the template stays a cell or more away from the edge and
-// a chain cannot get there without sheets of prism cells (pillowing, not done); the
-// chain search only avoids edges between two boundary faces of one cell there.
+// Concave edges are reachable because the template's cells in the solid's corner are
+// peeled before the dual is made (workflow/ConcaveCornerPeel); otherwise the boundary
+// stays a cell beyond the edge and pulling it back folds those cells. Weak: the last
+// cells next to corners, and about a quarter of the concave edges' length.
 #pragma once
 
 #include <vector>

@@ -17,6 +17,7 @@
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "template/TetTemplate.hpp"
+#include "workflow/ConcaveCornerPeel.hpp"
 #include "workflow/MeshVerdict.hpp"
 
 namespace pm
@@ -177,6 +178,14 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     {
         const TetMesh tetMesh = tetMeshFromTets(std::move(tets.points), std::move(tets.tets));
         tets = TetTemplate(); // the template is not needed any more
+        // Template vertices in the solid's corner at concave feature edges get no cell
+        // (workflow/ConcaveCornerPeel): the fitted boundary can then reach those edges.
+        {
+            const OutsidePeelStats ps = peelOutsideVertices(tetMesh, dualOptions.cellVertex,
+                                                            concaveCornerTest(surface, search));
+            info() << "    template vertices in concave corners of the solid: " << ps.nPeeled
+                   << " of " << ps.nJudged << " next to the boundary left without a cell\n";
+        }
         if (lastStage < stageIndex("surfaceTopology"))
         {
             PolyDualStats dualStats;

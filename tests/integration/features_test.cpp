@@ -322,8 +322,22 @@ TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
               << cc.uncoveredConcave << " concave (of 39 per curve)\n";
 }
 
+// The concave edges: with the template's cells in the solid's corner peeled
+// (workflow/ConcaveCornerPeel), at least three quarters of their samples are on mesh
+// edges (before that peel, 91 of the 117 samples were not).
+TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
+{
+    if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
+    const Meshed& one = cutCube().first;
+    ASSERT_EQ(one.status, 0) << one.log;
+    const CurveCoverage cc =
+        coverage(one.caseDir, sharedDir / "cases" / "cutCubeOctree" / "geom1.stl", 1e-3);
+    EXPECT_EQ(cc.nConcave, 3);
+    EXPECT_LT(cc.uncoveredConcave, 0.25 * 39 * cc.nConcave);
+}
+
 // Issue 6's bar (every sharp edge followed). Not met yet: gaps near the corners, and
-// the concave edges are not followed at all (pillowing is not done).
+// about a quarter of the concave edges' length.
 TEST(FeatureCaptureWorkflow, DISABLED_CutCubeEveryEdgeIsFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");

@@ -18,6 +18,7 @@
 #include "morph/TemplateMorph.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
+#include "workflow/ConcaveCornerPeel.hpp"
 
 namespace fs = std::filesystem;
 
@@ -129,6 +130,15 @@ int main(int argc, char** argv)
                 mo.morph.splitByPatch = a.found("splitByPatch");
                 mo.morph.mergeEdges = !a.found("noMergeEdges");
                 mo.morph.maxWarpAngle = a.optionScalar("maxWarp", mo.morph.maxWarpAngle);
+                if (search && mo.peel)
+                {
+                    // As polyMesher does: no cells in the solid's corners at concave edges.
+                    const pm::OutsidePeelStats ps = pm::peelOutsideVertices(
+                        tets, dualOptions.cellVertex, pm::concaveCornerTest(*surface, *search));
+                    pm::info() << "    template vertices in concave corners of the solid: "
+                               << ps.nPeeled << " of " << ps.nJudged
+                               << " next to the boundary left without a cell" << std::endl;
+                }
                 pm::TemplateMorphStats ms;
                 mesh = pm::dualAndMorph(tets, dualOptions, mo, &ms);
                 printDualStats(mesh, ms.dual);

@@ -1,0 +1,43 @@
+#include "workflow/ConcaveCornerPeel.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace pm
+{
+BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& search,
+                                const ConcaveCornerPeelOptions& options)
+{
+    const double cornerCos = std::cos(options.cornerAngle * pi / 180.0);
+    return
+        [&surface, &search, options, cornerCos](const Point& p, const Vector& outward, double size)
+    {
+        const NearestHit h = search.nearest(p, 4.0 * size * size);
+        if (!h.hit()) return false;
+        auto unitNormal = [&](label ti)
+        {
+            const auto& t = surface.triangles[ti];
+            const Vector n = (surface.points[t[1]] - surface.points[t[0]])
+                                 .cross(surface.points[t[2]] - surface.points[t[0]]);
+            const double len = n.norm();
+            return len > VSMALL ? Vector(n / len) : Vector(Vector::Zero());
+        };
+        // The nearest triangle is oriented by the template's outward direction, and the
+        // triangles around it like it: the surface is taken as consistent locally (a
+        // flipped triangle changes only this one decision, never the mesh's validity).
+        const double sign = unitNormal(h.triangle).dot(outward) < 0.0 ? -1.0 : 1.0;
+        const Vector n = sign * unitNormal(h.triangle);
+        const double bar = options.margin * size;
+        if ((p - h.point).dot(n) <= bar) return false;
+        std::vector<label> near;
+        search.trianglesWithinRadius(p, std::sqrt(h.distanceSqr) + options.reach * size, near);
+        for (label ti : near)
+        {
+            const Vector m = sign * unitNormal(ti);
+            if (m.dot(n) >= cornerCos) continue;
+            if ((p - surface.points[surface.triangles[ti][0]]).dot(m) > bar) return true;
+        }
+        return false;
+    };
+}
+} // namespace pm
