@@ -143,6 +143,27 @@ CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
         [&](std::size_t i) -> const Vector& { return fb.area[i]; });
 }
 
+namespace
+{
+// cellShape, also storing the areas of the faces cell c owns (a face's owner is
+// recomputed whenever the face changes, so every face area stays up to date).
+CellFigures cellShapeStoringAreas(const PolyMesh& mesh, const MeshAddressing& addr,
+                                  const std::vector<Point>& points, label c,
+                                  std::vector<Vector>& faceAreas)
+{
+    const auto faces = addr.cellFaces[c];
+    FaceBuffer fb(faces.size());
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+        faceCentreAndArea(points, mesh.face(faces[i]), fb.centre[i], fb.area[i]);
+        if (mesh.owner[faces[i]] == c) faceAreas[faces[i]] = fb.area[i];
+    }
+    return shapeFromFaces(
+        mesh, faces, c, points, [&](std::size_t i) -> const Point& { return fb.centre[i]; },
+        [&](std::size_t i) -> const Vector& { return fb.area[i]; });
+}
+} // namespace
+
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points,
                                const std::vector<Point>& faceCentres,
@@ -165,17 +186,11 @@ void FittingGeometry::build(const PolyMesh& mesh, const MeshAddressing& addr,
 {
     const label nF = mesh.nFaces();
     const label nC = mesh.nCells();
-    faceCentres.resize(nF);
     faceAreas.resize(nF);
     cells.resize(nC);
-    tbb::parallel_for(label(0), nF,
-                      [&](label f)
-                      { faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]); });
     tbb::parallel_for(label(0), nC,
-                      [&](label c) {
-                          cells[c] =
-                              cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
-                      });
+                      [&](label c)
+                      { cells[c] = cellShapeStoringAreas(mesh, addr, points, c, faceAreas); });
 }
 
 void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
@@ -183,8 +198,8 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
 {
     if (movedPoints.empty()) return;
     const std::vector<Point>& points = mesh.points;
-    // Many points moved: a pass over all faces and cells, recomputing those with a moved
-    // point, is cheaper than collecting them.
+    // Many points moved: a pass over all faces and cells, recomputing the cells with a
+    // moved point, is cheaper than collecting them.
     if (movedPoints.size() * 8 > mesh.points.size())
     {
         pointMark_.assign(mesh.nPoints(), 0);
@@ -193,12 +208,9 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
         tbb::parallel_for(label(0), mesh.nFaces(),
                           [&](label f)
                           {
-                              const auto fv = mesh.face(f);
                               char moved = 0;
-                              for (label v : fv) moved |= pointMark_[v];
+                              for (label v : mesh.face(f)) moved |= pointMark_[v];
                               faceMark_[f] = moved;
-                              if (moved)
-                                  faceCentreAndArea(points, fv, faceCentres[f], faceAreas[f]);
                           });
         tbb::parallel_for(label(0), mesh.nCells(),
                           [&](label c)
@@ -206,16 +218,15 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
                               char moved = 0;
                               for (label f : addr.cellFaces[c]) moved |= faceMark_[f];
                               if (moved)
-                                  cells[c] = cellShapeFromFaces(mesh, addr, points, faceCentres,
-                                                                faceAreas, c);
+                                  cells[c] =
+                                      cellShapeStoringAreas(mesh, addr, points, c, faceAreas);
                           });
         std::fill(faceMark_.begin(), faceMark_.end(), 0);
         return;
     }
-    faceMark_.resize(mesh.nFaces(), 0);
+    // The cells of the moved points hold every face that changed (with its owner).
     cellMark_.resize(mesh.nCells(), 0);
     dirtyCells_.clear();
-    dirtyFaces_.clear();
     for (label p : movedPoints)
     {
         for (label c : addr.pointCells[p])
@@ -223,28 +234,14 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
             if (cellMark_[c]) continue;
             cellMark_[c] = 1;
             dirtyCells_.push_back(c);
-            for (label f : addr.cellFaces[c])
-            {
-                if (faceMark_[f]) continue;
-                faceMark_[f] = 1;
-                dirtyFaces_.push_back(f);
-            }
         }
     }
-    tbb::parallel_for(std::size_t(0), dirtyFaces_.size(),
-                      [&](std::size_t i)
-                      {
-                          const label f = dirtyFaces_[i];
-                          faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]);
-                      });
     tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
                       [&](std::size_t i)
                       {
                           const label c = dirtyCells_[i];
-                          cells[c] =
-                              cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
+                          cells[c] = cellShapeStoringAreas(mesh, addr, points, c, faceAreas);
                       });
-    for (label f : dirtyFaces_) faceMark_[f] = 0;
     for (label c : dirtyCells_) cellMark_[c] = 0;
 }
 
@@ -310,7 +307,7 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
     tbb::parallel_for(label(0), nF,
                       [&](label f)
                       {
-                          const Point& cf = geom.faceCentres[f];
+                          const Point cf = FittingGeometry::faceCentre(mesh, f);
                           const Vector& sf = geom.faceAreas[f];
                           const Point& cp = shapes[mesh.owner[f]].centre;
                           if (f < nI)
@@ -351,7 +348,7 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
         if (shapes[c].minTetVolume > 0.0) continue;
         for (label f : addr.cellFaces[c])
         {
-            const Point& cf = geom.faceCentres[f];
+            const Point cf = FittingGeometry::faceCentre(mesh, f);
             const double sign = mesh.owner[f] == c ? -1.0 : 1.0;
             const auto fv = mesh.face(f);
             for (std::size_t k = 0; k < fv.size(); ++k)

@@ -30,13 +30,14 @@ struct CellFigures
 CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
                       const std::vector<Point>& points, label c);
 
-// Face centres and areas and the shape of every cell for one set of point positions.
-// The fitting keeps one up to date while it moves points: only the faces and cells
-// around moved points are recomputed, with the same arithmetic as cellShape, so the
-// figures are bit for bit those a full recomputation would give.
+// Face areas and the shape of every cell for one set of point positions. The fitting
+// keeps one up to date while it moves points: only the faces and cells around moved
+// points are recomputed, with the same arithmetic as cellShape, so the figures are bit
+// for bit those a full recomputation would give. Face centres are not kept (a cell
+// computes its faces' centres when its shape is made; faceCentre gives one), which
+// saves a vector per face on large meshes.
 struct FittingGeometry
 {
-    std::vector<Point> faceCentres;
     std::vector<Vector> faceAreas;
     std::vector<CellFigures> cells;
 
@@ -56,12 +57,20 @@ struct FittingGeometry
     bool valid(const PolyMesh& mesh) const
     {
         return static_cast<label>(cells.size()) == mesh.nCells() &&
-               static_cast<label>(faceCentres.size()) == mesh.nFaces();
+               static_cast<label>(faceAreas.size()) == mesh.nFaces();
+    }
+    // Centre of face f at mesh.points (the same arithmetic as the area's).
+    static Point faceCentre(const PolyMesh& mesh, label f)
+    {
+        Point c;
+        Vector a;
+        faceCentreAndArea(mesh.points, mesh.face(f), c, a);
+        return c;
     }
 
 private:
     std::vector<char> pointMark_, faceMark_, cellMark_;
-    std::vector<label> dirtyFaces_, dirtyCells_;
+    std::vector<label> dirtyCells_;
 };
 
 // Shape of cell c from face centres and areas already computed for points.

@@ -209,27 +209,64 @@ void relaxBoundaryBand(PolyMesh& mesh, const MeshAddressing& addr, const RegionP
     if (band.empty()) return;
     std::vector<int> layerOf(mesh.nPoints(), -1);
     std::vector<std::vector<label>> layers;
+    // Trial positions of the band (by index into band) and of the interior ring next to
+    // it only: no copy of every point.
+    std::vector<Point> bandTrial(band.size()), ringTrial, moverTrial;
+    std::vector<label> movers;
+    auto bandSlot = [&](label q)
+    { return std::lower_bound(band.begin(), band.end(), q) - band.begin(); };
     for (int it = 0; it < options.nRelaxIterations; ++it)
     {
-        std::vector<Point> trial = mesh.points;
         tbb::parallel_for(std::size_t(0), band.size(),
                           [&](std::size_t i)
                           {
                               const label p = band[i];
+                              bandTrial[i] = mesh.points[p];
                               Point mean = Point::Zero();
                               int k = 0;
                               for (label q : addr.boundaryPointPoints[p])
                                   mean += mesh.points[q], ++k;
                               if (k == 0) return;
                               const Point x = mesh.points[p] + 0.5 * (mean / k - mesh.points[p]);
-                              trial[p] = onRegion.project(p, x);
+                              bandTrial[i] = onRegion.project(p, x);
                           });
         neighbourLayers(addr, band, 1, 0, held, layers, layerOf);
-        carryDisplacement(mesh, addr, layers, layerOf, onRegion, trial);
+        // carryDisplacement for the one layer, reading the band's trial positions.
+        const std::vector<label>& ring = layers[0];
+        const double fade = 1.0 / 2.0;
+        ringTrial.assign(ring.size(), Point::Zero());
+        tbb::parallel_for(std::size_t(0), ring.size(),
+                          [&](std::size_t i)
+                          {
+                              const label p = ring[i];
+                              Vector d = Vector::Zero();
+                              Vector sum = Vector::Zero();
+                              int k = 0;
+                              for (label q : addr.pointPoints[p])
+                              {
+                                  if (layerOf[q] != 0) continue;
+                                  sum += bandTrial[bandSlot(q)] - mesh.points[q];
+                                  ++k;
+                              }
+                              if (k > 0) d = fade * sum / k;
+                              if (addr.isBoundaryPoint[p] && k > 0)
+                                  d = onRegion.project(p, mesh.points[p] + d) - mesh.points[p];
+                              ringTrial[i] = mesh.points[p] + d;
+                          });
         for (label p : band) layerOf[p] = -1;
         for (const auto& l : layers)
             for (label q : l) layerOf[q] = -1;
-        moveSafely(mesh, addr, trial, options.safe, geom);
+        movers.clear();
+        moverTrial.clear();
+        std::size_t i = 0, j = 0;
+        while (i < band.size() || j < ring.size())
+        {
+            if (j == ring.size() || (i < band.size() && band[i] < ring[j]))
+                movers.push_back(band[i]), moverTrial.push_back(bandTrial[i++]);
+            else
+                movers.push_back(ring[j]), moverTrial.push_back(ringTrial[j++]);
+        }
+        moveSafely(mesh, addr, movers, moverTrial, options.safe, geom);
     }
 }
 
@@ -243,7 +280,8 @@ struct MoveOutcome
 
 // Moves the points onto their targets in steps, the interior around them following,
 // each step followed by smoothing of a band of cells around them; points held back by
-// the validity check try again with a wider neighbourhood following them.
+// the validity check try again with a wider neighbourhood following them. target[i] is the
+// target of pts[i] (pts ascending).
 MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
                             const RegionProjector& onRegion, const std::vector<label>& pts,
                             const std::vector<Point>& target, const std::vector<char>& held,
@@ -251,6 +289,8 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
 {
     MoveOutcome out;
     if (pts.empty()) return out;
+    auto targetOf = [&](label p) -> const Point&
+    { return target[std::lower_bound(pts.begin(), pts.end(), p) - pts.begin()]; };
     std::vector<int> layerOf(mesh.nPoints(), -1);
     std::vector<std::vector<label>> layers;
     // Only the interior is smoothed (it makes room).
@@ -265,13 +305,14 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     {
         const std::vector<Point> before = mesh.points;
         std::vector<Point> trial = mesh.points;
-        for (label p : active) trial[p] = mesh.points[p] + frac * (target[p] - mesh.points[p]);
+        for (label p : active) trial[p] = mesh.points[p] + frac * (targetOf(p) - mesh.points[p]);
         neighbourLayers(addr, active, nLayers, 2, held, layers, layerOf);
         carryDisplacement(mesh, addr, layers, layerOf, onRegion, trial);
         for (label p : active) layerOf[p] = -1;
         for (const auto& l : layers)
             for (label q : l) layerOf[q] = -1;
         moveSafely(mesh, addr, trial, options.safe, geom);
+        std::vector<Point>().swap(trial); // dead: not held through the band relaxation
         // The boundary points around spread out on their own regions (boundary
         // Laplacian, projected), so the faces next to the chains do not stay squashed.
         relaxBoundaryBand(mesh, addr, onRegion, active, held, options, geom);
@@ -288,8 +329,8 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     for (int retry = 0; retry <= options.nRetries; ++retry)
     {
         left.clear();
-        for (label p : pts)
-            if (mesh.points[p] != target[p]) left.push_back(p);
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            if (mesh.points[pts[i]] != target[i]) left.push_back(pts[i]);
         if (left.empty() || retry == options.nRetries) break;
         so.nBandLayers = options.nBandLayers + 2 * (retry + 1);
         // Half way, then the rest: a held-back point is often one whose last part of
@@ -301,7 +342,7 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     out.nReached = static_cast<label>(pts.size()) - out.nGaveUp;
     for (label p : left)
     {
-        const double d = (mesh.points[p] - target[p]).norm();
+        const double d = (mesh.points[p] - targetOf(p)).norm();
         if (d > out.worstDistance)
         {
             out.worstDistance = d;
@@ -328,7 +369,6 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     const FeatureCurves fc = featureCurves(s, sf.chains);
     res.nCurves = static_cast<label>(fc.curves.size());
     res.nConcaveCurves = fc.nConcave;
-    const std::vector<double> size = boundaryPointSize(mesh, addr);
     // The chains look for points by the cell size (the cube root of the volume of the
     // cells around a point): boundary edges of the dual are much shorter than its cells,
     // and a rounded corner can be a couple of cells from the surface corner.
@@ -481,11 +521,18 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     // place stay there while the others retry).
     std::vector<char> held = fixed;
     for (label p : snapped) held[p] = 1;
+    // The targets of the snapped points only (by index into snapped).
+    std::vector<Point> snappedTarget(snapped.size());
+    for (std::size_t i = 0; i < snapped.size(); ++i) snappedTarget[i] = target[snapped[i]];
+    std::vector<Point>().swap(target);
     const MoveOutcome oe =
-        moveOntoTargets(mesh, addr, onRegion, snapped, target, held, options, geom);
+        moveOntoTargets(mesh, addr, onRegion, snapped, snappedTarget, held, options, geom);
     for (label p : addr.boundaryPoints)
     {
-        if (!role[p] || mesh.points[p] != target[p]) continue;
+        if (!role[p] ||
+            mesh.points[p] != snappedTarget[std::lower_bound(snapped.begin(), snapped.end(), p) -
+                                            snapped.begin()])
+            continue;
         fixed[p] = 1;
         if (role[p] == 2)
             ++res.nCornerPoints;
@@ -519,12 +566,12 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<label> back;
     for (label p : addr.boundaryPoints)
         if (nearChain[p] && !fixed[p]) back.push_back(p);
-    std::vector<Point> onSurface = mesh.points;
+    std::vector<Point> onSurface(back.size()); // by index into back
     tbb::parallel_for(std::size_t(0), back.size(),
                       [&](std::size_t i)
-                      { onSurface[back[i]] = onRegion.project(back[i], mesh.points[back[i]]); });
+                      { onSurface[i] = onRegion.project(back[i], mesh.points[back[i]]); });
     label nOff = 0;
-    for (label p : back) nOff += onSurface[p] != mesh.points[p];
+    for (std::size_t i = 0; i < back.size(); ++i) nOff += onSurface[i] != mesh.points[back[i]];
     // Short moves: one step and one retry.
     FeatureCaptureOptions backOptions = options;
     backOptions.nSteps = 1;

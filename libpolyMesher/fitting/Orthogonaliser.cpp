@@ -18,7 +18,7 @@ struct FaceFigures
 FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label f)
 {
     FaceFigures ff;
-    const Point& cf = geom.faceCentres[f];
+    const Point cf = FittingGeometry::faceCentre(mesh, f);
     const Vector& sf = geom.faceAreas[f];
     const Point& co = geom.cells[mesh.owner[f]].centre;
     if (f < mesh.nInternalFaces())
@@ -120,7 +120,7 @@ struct IdealPlanes
                                              : sf;
                               const double mag = n.norm();
                               const double magS = sf.norm();
-                              centre[i] = geom.faceCentres[f];
+                              centre[i] = FittingGeometry::faceCentre(mesh, f);
                               if (mag < VSMALL || magS < VSMALL)
                               {
                                   normal[i] = Vector::Zero();
@@ -218,7 +218,9 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         std::sort(cells.begin(), cells.end());
     };
     IdealPlanes planes(mesh, addr, active);
-    trial = mesh.points;
+    // Trial positions by index into active, not per mesh point.
+    trial.resize(active.size());
+    for (std::size_t i = 0; i < active.size(); ++i) trial[i] = mesh.points[active[i]];
     for (int it = 0; it < options.nIterations && !active.empty(); ++it)
     {
         ++res.nIterations;
@@ -250,26 +252,26 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                                   step -= step.dot(n) * n;
                                   const NearestHit hit = surface->nearest(mesh.points[p] + step);
                                   if (!hit.hit()) return;
-                                  trial[p] = hit.point;
+                                  trial[i] = hit.point;
                                   return;
                               }
-                              trial[p] = mesh.points[p] + step;
+                              trial[i] = mesh.points[p] + step;
                           });
         // The points that move (indices into active) and the cells that change with them.
         movers.clear();
         undonePoints.clear();
-        moverBefore.clear();
         for (std::size_t i = 0; i < active.size(); ++i)
         {
             const label p = active[i];
-            if (trial[p] == mesh.points[p]) continue;
+            if (trial[i] == mesh.points[p]) continue;
             movers.push_back(static_cast<label>(i));
-            moverBefore.push_back(mesh.points[p]);
             undonePoints.push_back(p); // the movers' points, for cellsAround
         }
         if (movers.empty()) break;
         cellsAround(undonePoints, changedCells);
-        moveSafely(mesh, addr, trial, options.safe, geom);
+        // SafeMove keeps the movers' positions before the move (its moved points are the
+        // movers' points, in the same order).
+        moveSafely(mesh, addr, active, trial, options.safe, geom, nullptr, &moverBefore);
 
         // Undo, until none is left, the moves that made the worst face around a point
         // worse than allowed; undoing one can change its neighbours' verdict, so the
@@ -300,7 +302,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                 PointState& st = state[movers[k]];
                 if (!st.undo) continue;
                 const label p = active[movers[k]];
-                trial[p] = moverBefore[k];
+                trial[movers[k]] = moverBefore[k];
                 // Retried with half the step; a point undone three times stays.
                 st.stepScale *= 0.5f;
                 st.frozen = st.stepScale < 0.2f;
@@ -308,7 +310,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
             }
             if (undone.empty()) break;
             nUndoneNow += static_cast<label>(undone.size());
-            moveSafely(mesh, addr, trial, options.safe, geom);
+            moveSafely(mesh, addr, active, trial, options.safe, geom);
             cellsAround(undone, changedCells);
         }
         // The figures must be those of the accepted positions for the next iteration.

@@ -14,24 +14,26 @@ label smoothBoundaryStairs(PolyMesh& mesh, const MeshAddressing& addr,
                            const SafeMoveOptions& safe, FittingGeometry& geom)
 {
     label nMoved = 0;
+    // Trial positions of the boundary points only (by index into boundaryPoints).
     std::vector<Point> trial;
     const label nB = static_cast<label>(addr.boundaryPoints.size());
+    trial.resize(nB);
     for (int it = 0; it < nIterations; ++it)
     {
-        trial = mesh.points;
         tbb::parallel_for(label(0), nB,
                           [&](label i)
                           {
                               const label p = addr.boundaryPoints[i];
+                              trial[i] = mesh.points[p];
                               if (!fixed.empty() && fixed[p]) return;
                               const auto nb = addr.boundaryPointPoints[p];
                               if (nb.empty()) return;
                               Point avg = Point::Zero();
                               for (label q : nb) avg += mesh.points[q];
                               avg /= static_cast<double>(nb.size());
-                              trial[p] = mesh.points[p] + relax * (avg - mesh.points[p]);
+                              trial[i] = mesh.points[p] + relax * (avg - mesh.points[p]);
                           });
-        const SafeMoveResult r = moveSafely(mesh, addr, trial, safe, geom);
+        const SafeMoveResult r = moveSafely(mesh, addr, addr.boundaryPoints, trial, safe, geom);
         nMoved += r.nFull + r.nPartial;
     }
     return nMoved;

@@ -13,20 +13,23 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
     return moveSafely(mesh, addr, trial, options, geom);
 }
 
-SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
-                          const SafeMoveOptions& options, FittingGeometry& geom)
+namespace
 {
-    const label nP = mesh.nPoints();
+// The halving and reverting on the points in moved (ascending, each with a target
+// position different from its own): target(k) is the trial position of moved[k].
+// oldPos receives the positions before the move.
+template <class Target>
+SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
+                         const std::vector<label>& moved, const Target& target,
+                         const SafeMoveOptions& options, FittingGeometry& geom,
+                         std::vector<Point>& oldPos)
+{
     const label nC = mesh.nCells();
     SafeMoveResult res;
     // Per-point and per-cell state is kept for the moved points and the cells around
     // them only (found by binary search in these ascending lists), not for the mesh.
-    std::vector<label> moved;
-    for (label p = 0; p < nP; ++p)
-    {
-        if (trial[p] != mesh.points[p]) moved.push_back(p);
-    }
     res.nRequested = static_cast<label>(moved.size());
+    oldPos.clear();
     if (moved.empty()) return res;
     auto movedIndex = [&](label p) -> label
     {
@@ -52,13 +55,13 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
                               std::min(options.minTetQuality, geom.cells[affected[i]].tetQuality);
                       });
 
-    std::vector<Point> oldPos(moved.size());
+    oldPos.resize(moved.size());
     std::vector<double> scale(moved.size(), 1.0);
     for (std::size_t i = 0; i < moved.size(); ++i)
     {
         const label p = moved[i];
         oldPos[i] = mesh.points[p];
-        mesh.points[p] = trial[p];
+        mesh.points[p] = target(i);
     }
     geom.update(mesh, addr, moved);
 
@@ -106,7 +109,7 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
             changed[k] = 0;
             scale[k] = round < options.maxHalvings ? 0.5 * scale[k] : 0.0;
             const label v = moved[k];
-            mesh.points[v] = oldPos[k] + scale[k] * (trial[v] - oldPos[k]);
+            mesh.points[v] = oldPos[k] + scale[k] * (target(k) - oldPos[k]);
             k = v;
         }
         geom.update(mesh, addr, changedPoints);
@@ -142,9 +145,49 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
                 changedPoints.push_back(p);
             }
         }
-        trial[p] = mesh.points[p];
     }
     geom.update(mesh, addr, changedPoints);
+    return res;
+}
+} // namespace
+
+SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
+                          const SafeMoveOptions& options, FittingGeometry& geom)
+{
+    const label nP = mesh.nPoints();
+    std::vector<label> moved;
+    for (label p = 0; p < nP; ++p)
+    {
+        if (trial[p] != mesh.points[p]) moved.push_back(p);
+    }
+    std::vector<Point> oldPos;
+    const SafeMoveResult res = moveMoved(
+        mesh, addr, moved, [&](std::size_t k) -> const Point& { return trial[moved[k]]; }, options,
+        geom, oldPos);
+    for (label p : moved) trial[p] = mesh.points[p];
+    return res;
+}
+
+SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr,
+                          const std::vector<label>& points, std::vector<Point>& trial,
+                          const SafeMoveOptions& options, FittingGeometry& geom,
+                          std::vector<label>* movedPoints, std::vector<Point>* oldPositions)
+{
+    std::vector<label> ownMoved, slot;
+    std::vector<label>& moved = movedPoints ? *movedPoints : ownMoved;
+    moved.clear();
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+        if (trial[i] == mesh.points[points[i]]) continue;
+        moved.push_back(points[i]);
+        slot.push_back(static_cast<label>(i));
+    }
+    std::vector<Point> ownOld;
+    std::vector<Point>& oldPos = oldPositions ? *oldPositions : ownOld;
+    const SafeMoveResult res = moveMoved(
+        mesh, addr, moved, [&](std::size_t k) -> const Point& { return trial[slot[k]]; }, options,
+        geom, oldPos);
+    for (std::size_t k = 0; k < moved.size(); ++k) trial[slot[k]] = mesh.points[moved[k]];
     return res;
 }
 } // namespace pm

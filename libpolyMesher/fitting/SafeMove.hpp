@@ -35,4 +35,13 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
 // The same with a geometry up to date with mesh.points, kept up to date.
 SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
                           const SafeMoveOptions& options, FittingGeometry& geom);
+// The same for the listed points only (ascending, trial[i] the trial position of points[i]),
+// so the caller needs no copy of every point: trial is overwritten with the accepted
+// positions. movedPoints, oldPositions (may be null): the points that were asked to move
+// (ascending) and their positions before the call.
+SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr,
+                          const std::vector<label>& points, std::vector<Point>& trial,
+                          const SafeMoveOptions& options, FittingGeometry& geom,
+                          std::vector<label>* movedPoints = nullptr,
+                          std::vector<Point>* oldPositions = nullptr);
 } // namespace pm

@@ -12,22 +12,25 @@ namespace pm
 namespace
 {
 // Worst cos(non-orthogonality) over the faces of each of cells (boundary faces count
-// as 1); faces: the internal faces of those cells, whose cosines go to faceCos first.
+// as 1); faces: the internal faces of those cells (ascending; empty: all internal
+// faces), whose cosines go to faceCos first, by index into faces.
 void cellWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
                       const std::vector<label>& cells, const std::vector<label>& faces,
                       std::vector<double>& faceCos, std::vector<double>& worst)
 {
     const label nI = mesh.nInternalFaces();
-    faceCos.resize(nI);
+    const bool all = faces.empty();
+    const std::size_t nFaces = all ? std::size_t(nI) : faces.size();
+    faceCos.resize(nFaces);
     worst.resize(mesh.nCells());
-    tbb::parallel_for(std::size_t(0), faces.size(),
+    tbb::parallel_for(std::size_t(0), nFaces,
                       [&](std::size_t i)
                       {
-                          const label f = faces[i];
+                          const label f = all ? static_cast<label>(i) : faces[i];
                           const Vector& sf = geom.faceAreas[f];
                           const Vector d = geom.cells[mesh.neighbour[f]].centre -
                                            geom.cells[mesh.owner[f]].centre;
-                          faceCos[f] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+                          faceCos[i] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
                       });
     tbb::parallel_for(std::size_t(0), cells.size(),
                       [&](std::size_t i)
@@ -36,7 +39,13 @@ void cellWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr, const Fi
                           double w = 1.0;
                           for (label f : addr.cellFaces[c])
                           {
-                              if (f < nI) w = std::min(w, faceCos[f]);
+                              if (f >= nI) continue;
+                              const std::size_t k =
+                                  all ? std::size_t(f)
+                                      : std::size_t(
+                                            std::lower_bound(faces.begin(), faces.end(), f) -
+                                            faces.begin());
+                              w = std::min(w, faceCos[k]);
                           }
                           worst[c] = w;
                       });
@@ -103,8 +112,11 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     const bool doBoundary = options.smoothBoundary && surface != nullptr;
     const double guardCos = std::cos(options.qualityGuardAngle * pi / 180.0);
     std::vector<double> worstBefore, worstAfter;
-    std::vector<Point> trial, before;
-    std::vector<char> undo(nP, 0);
+    // Trial positions of the active points only (by index into active); the positions
+    // before the move are those SafeMove keeps of the points that moved.
+    std::vector<Point> trial, before, undoTo;
+    std::vector<label> movedPoints, undoPoints;
+    std::vector<char> undo;
     // Points whose move the quality guard undid: their next proposal would mostly be
     // undone again, so they wait for the next call.
     std::vector<char> frozen(nP, 0);
@@ -132,13 +144,8 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         activeCells.resize(mesh.nCells());
         for (label c = 0; c < mesh.nCells(); ++c) activeCells[c] = c;
     }
-    std::vector<label> activeFaces;
-    if (static_cast<label>(activeCells.size()) == mesh.nCells())
-    {
-        activeFaces.resize(mesh.nInternalFaces());
-        for (label f = 0; f < mesh.nInternalFaces(); ++f) activeFaces[f] = f;
-    }
-    else
+    std::vector<label> activeFaces; // empty: every internal face
+    if (static_cast<label>(activeCells.size()) != mesh.nCells())
     {
         std::vector<char> faceIn(mesh.nInternalFaces(), 0);
         for (label c : activeCells)
@@ -156,14 +163,15 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<double> faceCos;
     const double minMove3 = options.minMove * options.minMove * options.minMove;
     const std::size_t nActive = active.size();
+    trial.resize(nActive);
     for (int it = 0; it < options.nIterations; ++it)
     {
         cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceCos, worstBefore);
-        trial = mesh.points;
         tbb::parallel_for(std::size_t(0), nActive,
                           [&](std::size_t i)
                           {
                               const label p = active[i];
+                              trial[i] = mesh.points[p];
                               if ((!fixed.empty() && fixed[p]) || frozen[p]) return;
                               if (addr.isBoundaryPoint[p])
                               {
@@ -176,7 +184,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                                   const Point moved =
                                       mesh.points[p] + options.relax * (avg - mesh.points[p]);
                                   const NearestHit hit = surface->nearest(moved);
-                                  if (hit.hit()) trial[p] = hit.point;
+                                  if (hit.hit()) trial[i] = hit.point;
                                   return;
                               }
                               const auto cells = addr.pointCells[p];
@@ -194,45 +202,39 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               const double s2 = step.squaredNorm();
                               const double m3h3 = minMove3 * volume / cells.size();
                               if (s2 * s2 * s2 < m3h3 * m3h3) return;
-                              trial[p] = mesh.points[p] + step;
+                              trial[i] = mesh.points[p] + step;
                           });
-        // Positions before the move, of the points that may move only.
-        before.resize(nActive);
-        tbb::parallel_for(std::size_t(0), nActive,
-                          [&](std::size_t i) { before[i] = mesh.points[active[i]]; });
-        SafeMoveResult mv = moveSafely(mesh, addr, trial, options.safe, geom);
+        SafeMoveResult mv =
+            moveSafely(mesh, addr, active, trial, options.safe, geom, &movedPoints, &before);
         res.nRejected += mv.nReverted;
 
         // Quality guard: undo moves that made the worst face around a point worse
-        // than both its old worst and the guard angle.
+        // than both its old worst and the guard angle (only a point that moved can).
         cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceCos, worstAfter);
-        tbb::parallel_for(std::size_t(0), nActive,
-                          [&](std::size_t i)
+        undo.assign(movedPoints.size(), 0);
+        tbb::parallel_for(std::size_t(0), movedPoints.size(),
+                          [&](std::size_t k)
                           {
-                              const label p = active[i];
-                              if (mesh.points[p] == before[i])
-                              {
-                                  undo[p] = 0;
-                                  return;
-                              }
+                              const label p = movedPoints[k];
+                              if (mesh.points[p] == before[k]) return;
                               const double wb = worstAroundPoint(addr, worstBefore, p);
                               const double wa = worstAroundPoint(addr, worstAfter, p);
-                              undo[p] = wa < wb - 1e-12 && wa < guardCos;
+                              undo[k] = wa < wb - 1e-12 && wa < guardCos;
                           });
-        label nUndo = 0;
-        for (std::size_t i = 0; i < nActive; ++i)
+        undoPoints.clear();
+        undoTo.clear();
+        for (std::size_t k = 0; k < movedPoints.size(); ++k)
         {
-            const label p = active[i];
-            if (undo[p])
-            {
-                trial[p] = before[i];
-                frozen[p] = options.freezeUndone;
-                ++nUndo;
-            }
+            if (!undo[k]) continue;
+            undoPoints.push_back(movedPoints[k]);
+            undoTo.push_back(before[k]);
+            frozen[movedPoints[k]] = options.freezeUndone;
         }
-        if (nUndo > 0) moveSafely(mesh, addr, trial, options.safe, geom);
+        const label nUndo = static_cast<label>(undoPoints.size());
+        if (nUndo > 0) moveSafely(mesh, addr, undoPoints, undoTo, options.safe, geom);
         label nMoved = 0;
-        for (std::size_t i = 0; i < nActive; ++i) nMoved += mesh.points[active[i]] != before[i];
+        for (std::size_t k = 0; k < movedPoints.size(); ++k)
+            nMoved += mesh.points[movedPoints[k]] != before[k];
         res.nMoved += nMoved;
         res.nRejected += nUndo;
         if (nMoved == 0) break;
