@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """polyMesher against OpenFOAM's snappyHexMesh on the same surface, in one run.
 
-    bench/snappy/compare.py CASE [CASE ...] [--work DIR] [--threads N]
+    bench/snappy/compare.py CASE [CASE ...] [--work DIR] [--threads N] [--scale S] [--bin DIR]
 
 CASE is a case directory holding system/meshDict and the surface it names (for example
 ../shared/cases/elbow_90degree). For each case: polyMesher meshes it with its meshDict
@@ -10,6 +10,14 @@ snappyHexMesh (castellate + snap, no layers) meshes the same surface from a
 uniform background mesh whose cell size is tuned (at most three runs) to give about the
 same number of cells; OpenFOAM's checkMesh judges both. Prints one table: cells, wall
 time, peak memory, max/avg non-orthogonality, max skewness, verdict, and the ratios.
+
+--scale S divides every cell size of the meshDict polyMesher meshes (maxCellSize,
+minCellSize, boundaryCellSize and each cellSize of the localRefinement, objectRefinements,
+surfaceMeshRefinement and edgeMeshRefinement sources; not thicknesses, not
+additionalRefinementLevels) by S: up to S^3 times the cells of the case as given (less
+where the cells are mostly boundary refinement; sizes snap to octree levels: the cut cube
+has 2.5 times the cells at S=1.5, 21 times at S=4). snappy is then tuned to that count.
+--bin is where polyMesher, surfaceConvert and surfaceInsidePoint are (default build/bin).
 """
 import argparse
 import math
@@ -21,7 +29,7 @@ import sys
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-BIN = os.path.join(ROOT, "build", "bin")
+BIN = os.path.join(ROOT, "build", "bin")  # --bin replaces it
 ENV = dict(os.environ, WM_PROJECT_DIR=os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam"))
 
 HEADER = """FoamFile
@@ -96,7 +104,50 @@ def without_block(text, keyword):
     return text[:m.start()] + "\n" + text[i:]
 
 
-def run_polymesher(case, work, threads, layers):
+SIZE_KEYWORDS = ("maxCellSize", "minCellSize", "boundaryCellSize")
+SOURCE_BLOCKS = ("localRefinement", "objectRefinements", "surfaceMeshRefinement",
+                 "edgeMeshRefinement")
+NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+
+
+def block_spans(text, keyword):
+    """(start, end) of the braces of every dictionary `keyword { ... }` in text."""
+    spans = []
+    for m in re.finditer(r"(?<![\w\"])" + keyword + r"\s*\{", text):
+        depth, i = 0, m.end() - 1
+        while i < len(text):
+            depth += {"{": 1, "}": -1}.get(text[i], 0)
+            i += 1
+            if depth == 0:
+                break
+        spans.append((m.end() - 1, i))
+    return spans
+
+
+def without_comments(text):
+    """text less its // and /* */ comments (not those inside quoted strings)."""
+    return re.sub(r'("(?:[^"\\]|\\.)*")|/\*.*?\*/|//[^\n]*',
+                  lambda m: m.group(1) or "", text, flags=re.S)
+
+
+def scaled_cell_sizes(text, scale):
+    """text (less comments, which could hide a keyword) with every cell size divided by
+    scale (see --scale); the rest untouched."""
+    def divide(m):
+        return m.group(1) + "%.10g" % (float(m.group(2)) / scale) + m.group(3)
+
+    text = without_comments(text)
+    text = re.sub(r"(\b(?:" + "|".join(SIZE_KEYWORDS) + r")\s+)(" + NUMBER + r")(\s*;)",
+                  divide, text)
+    for keyword in SOURCE_BLOCKS:
+        # Last block first, so that a substitution does not move the spans still to do.
+        for start, end in reversed(block_spans(text, keyword)):
+            inner = re.sub(r"(\bcellSize\s+)(" + NUMBER + r")(\s*;)", divide, text[start:end])
+            text = text[:start] + inner + text[end:]
+    return text
+
+
+def run_polymesher(case, work, threads, layers, scale):
     d = os.path.join(work, "polyMesher")
     shutil.rmtree(d, ignore_errors=True)
     shutil.copytree(case, d)
@@ -104,12 +155,16 @@ def run_polymesher(case, work, threads, layers):
     for root, dirs, files in os.walk(d):
         for x in dirs + files:
             os.chmod(os.path.join(root, x), 0o755)
-    if not layers:
+    if not layers or scale != 1:
         md = os.path.join(d, "system", "meshDict")
         with open(md) as f:
             text = f.read()
+        if not layers:
+            text = without_block(text, "boundaryLayers")
+        if scale != 1:
+            text = scaled_cell_sizes(text, scale)
         with open(md, "w") as f:
-            f.write(without_block(text, "boundaryLayers"))
+            f.write(text)
     seconds, kib, _ = run_timed([os.path.join(BIN, "polyMesher"), "-case", d, "-threads", str(threads)],
                                 d, os.path.join(d, "log.polyMesher"))
     q = of_checkmesh(d)
@@ -226,19 +281,27 @@ def run_snappy(case, work, target_cells, threads):
 
 
 def main():
+    global BIN
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("cases", nargs="+")
     ap.add_argument("--work", default=os.path.join(ROOT, "bench", "results", "snappy"))
     ap.add_argument("--threads", type=int, default=os.cpu_count())
     ap.add_argument("--layers", action="store_true",
                     help="keep the meshDict's boundaryLayers for polyMesher")
+    ap.add_argument("--scale", type=float, default=1.0,
+                    help="divide polyMesher's cell sizes by S (up to S^3 more cells)")
+    ap.add_argument("--bin", default=BIN,
+                    help="directory of polyMesher, surfaceConvert, surfaceInsidePoint")
     args = ap.parse_args()
+    if args.scale <= 0:
+        ap.error("--scale must be positive")
+    BIN = os.path.abspath(args.bin)
     rows = []
     for case in args.cases:
         name = os.path.basename(os.path.normpath(case))
         work = os.path.join(args.work, name)
         os.makedirs(work, exist_ok=True)
-        pm = run_polymesher(case, work, args.threads, args.layers)
+        pm = run_polymesher(case, work, args.threads, args.layers, args.scale)
         sn = run_snappy(case, work, pm["cells"] or 1, args.threads)
         rows.append((name, pm, sn))
         print(f"{name}: polyMesher {pm}\n{name}: snappyHexMesh {sn}", file=sys.stderr)
@@ -246,7 +309,7 @@ def main():
     def fmt(x, f="{:.3g}"):
         return "-" if x is None else f.format(x)
 
-    print("| case | mesher | cells | time [s] | cells/s | peak [MiB] | KiB/cell | max non-orth | avg non-orth | max skew | checkMesh |")
+    print(f"| case (scale S={args.scale:g}) | mesher | cells | time [s] | cells/s | peak [MiB] | KiB/cell | max non-orth | avg non-orth | max skew | checkMesh |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, pm, sn in rows:
         for label, r in (("polyMesher", pm), ("snappyHexMesh", sn)):
