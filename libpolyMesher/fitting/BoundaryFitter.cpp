@@ -1,6 +1,7 @@
 #include "fitting/BoundaryFitter.hpp"
 
 #include <iomanip>
+#include <optional>
 #include <ostream>
 
 #include "core/Log.hpp"
@@ -46,15 +47,24 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     logStep("template", mesh, addr, geom, t);
 
     std::vector<char> fixed(mesh.nPoints(), 0);
-    // Every later stage is held to the quality bound relative to where it started.
-    std::vector<Point> stageStart;
+    // Every later stage is held to the quality bound relative to where it started: the
+    // journal keeps the start positions of the points the stage moves (not of all points).
+    std::optional<PointJournal> stageStart;
     label nStageBlended = 0;
+    auto startStage = [&]()
+    {
+        stageStart.emplace(mesh.nPoints());
+        geom.journals.push_back(&*stageStart);
+    };
     auto guardStage = [&]()
     {
-        if (!options.guardQuality) return;
-        const QualityGuardResult g = guardQuality(mesh, addr, stageStart, options.guard, geom);
-        nStageBlended += g.nBlendedPoints;
-        std::vector<Point>().swap(stageStart); // not needed until the next stage
+        geom.journals.pop_back();
+        if (options.guardQuality)
+        {
+            const QualityGuardResult g = guardQuality(mesh, addr, *stageStart, options.guard, geom);
+            nStageBlended += g.nBlendedPoints;
+        }
+        stageStart.reset(); // not needed until the next stage
     };
     // The template is valid and of good quality: the quality guard falls back on it.
     std::vector<Point> ownReference;
@@ -76,7 +86,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     if (options.captureFeatures)
     {
         t.reset();
-        stageStart = mesh.points;
+        startStage();
         res.features = captureFeatures(mesh, addr, surface, fixed, options.features, geom);
         info() << "    features: " << res.features.nFeatureEdges << " surface feature edges, "
                << res.features.nCorners << " corners; " << res.features.nCornerPoints
@@ -89,7 +99,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     for (int cycle = 0; cycle < options.nOptimisationCycles; ++cycle)
     {
         t.reset();
-        stageStart = mesh.points;
+        startStage();
         const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
         guardStage();
         res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
@@ -99,7 +109,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                << ur.nReleasedBoundaryPoints << " boundary points released\n";
         logStep("untangling", mesh, addr, geom, t);
         t.reset();
-        stageStart = mesh.points;
+        startStage();
         const SmootherResult sr = smoothMesh(mesh, addr, fixed, options.smoothing, &surface, geom);
         guardStage();
         info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";

@@ -36,10 +36,38 @@ CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
 // for bit those a full recomputation would give. Face centres are not kept (a cell
 // computes its faces' centres when its shape is made; faceCentre gives one), which
 // saves a vector per face on large meshes.
+// The points that moved since the journal was opened and their positions then, in the
+// order of their first move: a sparse reference for the quality guard, instead of a copy
+// of every point. Every writer of mesh.points in the fitting records here (through
+// FittingGeometry::recordStart) before it moves a point.
+struct PointJournal
+{
+    std::vector<char> recorded; // by point
+    std::vector<label> points;
+    std::vector<Point> start;
+
+    explicit PointJournal(label nPoints) : recorded(nPoints, 0) {}
+    void record(label p, const Point& x)
+    {
+        if (recorded[p]) return;
+        recorded[p] = 1;
+        points.push_back(p);
+        start.push_back(x);
+    }
+};
+
 struct FittingGeometry
 {
     std::vector<Vector> faceAreas;
     std::vector<CellFigures> cells;
+    // Open journals (innermost last); see JournalScope.
+    std::vector<PointJournal*> journals;
+
+    // Before point p leaves position x (mesh.points[p]); serial callers only.
+    void recordStart(label p, const Point& x)
+    {
+        for (PointJournal* j : journals) j->record(p, x);
+    }
 
     FittingGeometry() = default;
     FittingGeometry(const PolyMesh& mesh, const MeshAddressing& addr) { build(mesh, addr); }
@@ -71,6 +99,22 @@ struct FittingGeometry
 private:
     std::vector<char> pointMark_, faceMark_, cellMark_;
     std::vector<label> dirtyCells_;
+};
+
+// Opens a journal on geom for the life of the scope.
+class JournalScope
+{
+public:
+    JournalScope(FittingGeometry& geom, PointJournal& journal) : geom_(geom)
+    {
+        geom_.journals.push_back(&journal);
+    }
+    ~JournalScope() { geom_.journals.pop_back(); }
+    JournalScope(const JournalScope&) = delete;
+    JournalScope& operator=(const JournalScope&) = delete;
+
+private:
+    FittingGeometry& geom_;
 };
 
 // Shape of cell c from face centres and areas already computed for points.

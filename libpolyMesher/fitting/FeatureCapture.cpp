@@ -157,8 +157,11 @@ struct RegionProjector
 void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
                        const std::vector<std::vector<label>>& layers,
                        const std::vector<int>& layerOf, const RegionProjector& onRegion,
-                       std::vector<Point>& trial)
+                       const std::vector<label>& movers, std::vector<Point>& trial)
 {
+    // trial[i] is the trial position of movers[i] (ascending: the seeds and the layers).
+    auto trialOf = [&](label q) -> Point&
+    { return trial[std::lower_bound(movers.begin(), movers.end(), q) - movers.begin()]; };
     const int n = static_cast<int>(layers.size());
     for (int l = 1; l <= n; ++l)
     {
@@ -174,14 +177,14 @@ void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
                               for (label q : addr.pointPoints[p])
                               {
                                   if (layerOf[q] != l - 1) continue;
-                                  sum += trial[q] - mesh.points[q];
+                                  sum += trialOf(q) - mesh.points[q];
                                   ++k;
                               }
                               if (k > 0) d[i] = fade * sum / k;
                               if (!addr.isBoundaryPoint[p] || k == 0) return;
                               d[i] = onRegion.project(p, mesh.points[p] + d[i]) - mesh.points[p];
                           });
-        for (std::size_t i = 0; i < pts.size(); ++i) trial[pts[i]] = mesh.points[pts[i]] + d[i];
+        for (std::size_t i = 0; i < pts.size(); ++i) trialOf(pts[i]) = mesh.points[pts[i]] + d[i];
     }
 }
 
@@ -303,16 +306,26 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     so.nBandLayers = options.nBandLayers;
     auto step = [&](const std::vector<label>& active, double frac, int nLayers)
     {
-        const std::vector<Point> before = mesh.points;
-        std::vector<Point> trial = mesh.points;
-        for (label p : active) trial[p] = mesh.points[p] + frac * (targetOf(p) - mesh.points[p]);
+        // Where the moved points were when the step started (the guard's reference).
+        PointJournal before(mesh.nPoints());
+        const JournalScope recording(geom, before);
         neighbourLayers(addr, active, nLayers, 2, held, layers, layerOf);
-        carryDisplacement(mesh, addr, layers, layerOf, onRegion, trial);
+        // Trial positions for the points that may move only (the seeds and their layers).
+        std::vector<label> movers = active;
+        for (const auto& l : layers) movers.insert(movers.end(), l.begin(), l.end());
+        std::sort(movers.begin(), movers.end());
+        std::vector<Point> trial(movers.size());
+        for (std::size_t i = 0; i < movers.size(); ++i) trial[i] = mesh.points[movers[i]];
+        for (label p : active)
+            trial[std::lower_bound(movers.begin(), movers.end(), p) - movers.begin()] =
+                mesh.points[p] + frac * (targetOf(p) - mesh.points[p]);
+        carryDisplacement(mesh, addr, layers, layerOf, onRegion, movers, trial);
         for (label p : active) layerOf[p] = -1;
         for (const auto& l : layers)
             for (label q : l) layerOf[q] = -1;
-        moveSafely(mesh, addr, trial, options.safe, geom);
+        moveSafely(mesh, addr, movers, trial, options.safe, geom);
         std::vector<Point>().swap(trial); // dead: not held through the band relaxation
+        std::vector<label>().swap(movers);
         // The boundary points around spread out on their own regions (boundary
         // Laplacian, projected), so the faces next to the chains do not stay squashed.
         relaxBoundaryBand(mesh, addr, onRegion, active, held, options, geom);

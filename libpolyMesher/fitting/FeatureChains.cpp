@@ -260,13 +260,14 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
     };
     // Dijkstra over directed boundary edges (state e: the edge p -> q at position e of
     // boundaryPointPoints), so the cost of a turn can depend on the edge before.
-    const CsrList& bpp = addr.boundaryPointPoints;
-    const std::size_t nE = bpp.list.size();
+    const SparseCsrList& bpp = addr.boundaryPointPoints;
+    const std::size_t nE = bpp.byRow.list.size();
     std::vector<double> cost(nE, GREAT), dist(nP, -1.0);
     std::vector<label> from(nE, noLabel);
     std::vector<label> rowOf(nE);
-    for (label p = 0; p < bpp.size(); ++p)
-        for (label e = bpp.offsets[p]; e < bpp.offsets[p + 1]; ++e) rowOf[e] = p;
+    for (std::size_t s = 0; s < bpp.rows.size(); ++s)
+        for (label e = bpp.byRow.offsets[s]; e < bpp.byRow.offsets[s + 1]; ++e)
+            rowOf[e] = bpp.rows[s];
     std::vector<label> touchedPoints, touchedEdges;
     // Rounds: the curves that found no path (their way blocked by chains found before)
     // go first in the next round; the round with the most chains is kept.
@@ -346,9 +347,9 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
                     from[e] = prev;
                     queue.push({c, e});
                 };
-                for (label e = bpp.offsets[a]; e < bpp.offsets[a + 1]; ++e)
+                for (auto [e, eEnd] = bpp.range(a); e < eEnd; ++e)
                 {
-                    const double w = edgeCost(a, bpp.list[e]);
+                    const double w = edgeCost(a, bpp.byRow.list[e]);
                     if (w < GREAT) relax(e, w, noLabel);
                 }
                 label last = noLabel;
@@ -357,16 +358,16 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
                     const auto [c, e] = queue.top();
                     queue.pop();
                     if (c > cost[e]) continue;
-                    const label p = rowOf[e], q = bpp.list[e];
+                    const label p = rowOf[e], q = bpp.byRow.list[e];
                     if (q == b)
                     {
                         last = e;
                         break;
                     }
                     const double h = std::max(size[q], VSMALL);
-                    for (label e2 = bpp.offsets[q]; e2 < bpp.offsets[q + 1]; ++e2)
+                    for (auto [e2, e2End] = bpp.range(q); e2 < e2End; ++e2)
                     {
-                        const label r = bpp.list[e2];
+                        const label r = bpp.byRow.list[e2];
                         if (r == p) continue;
                         double w = edgeCost(q, r);
                         if (w == GREAT) continue;

@@ -88,6 +88,7 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
     buildCsr(nP, edgePairs(0, nF), pointPoints);
 
     isBoundaryPoint.assign(nP, 0);
+    CsrList full;
     buildCsr(
         nP,
         [&](const auto& emit)
@@ -97,13 +98,12 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
                 for (label v : mesh.face(f)) emit(v, f);
             }
         },
-        pointBoundaryFaces);
-    buildCsr(nP, edgePairs(nI, nF), boundaryPointPoints);
+        full);
 
     label nBoundaryPoints = 0;
     for (label p = 0; p < nP; ++p)
     {
-        isBoundaryPoint[p] = pointBoundaryFaces.offsets[p + 1] > pointBoundaryFaces.offsets[p];
+        isBoundaryPoint[p] = full.offsets[p + 1] > full.offsets[p];
         nBoundaryPoints += isBoundaryPoint[p];
     }
     boundaryPoints.clear();
@@ -112,5 +112,18 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
     {
         if (isBoundaryPoint[p]) boundaryPoints.push_back(p);
     }
+    // Only boundary points have rows: the list stays, the offsets shrink to theirs.
+    auto keepBoundaryRows = [&](CsrList& from, SparseCsrList& to)
+    {
+        to.rows = boundaryPoints;
+        to.byRow.offsets.assign(boundaryPoints.size() + 1, 0);
+        for (std::size_t s = 0; s < boundaryPoints.size(); ++s)
+            to.byRow.offsets[s + 1] = from.offsets[boundaryPoints[s] + 1];
+        to.byRow.list = std::move(from.list);
+        from = CsrList();
+    };
+    keepBoundaryRows(full, pointBoundaryFaces);
+    buildCsr(nP, edgePairs(nI, nF), full);
+    keepBoundaryRows(full, boundaryPointPoints);
 }
 } // namespace pm

@@ -80,9 +80,16 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     return guardQuality(mesh, addr, reference, options, geom);
 }
 
-QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
-                                const std::vector<Point>& reference,
-                                const QualityGuardOptions& options, FittingGeometry& geom)
+namespace
+{
+// The guard for any reference: moved lists the points away from their reference position,
+// refOf(p) gives the reference position of a point not yet blended, and
+// withReference(fn) calls fn with every point at its reference position.
+template <class RefOf, class WithReference>
+QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
+                              const std::vector<label>& moved, const RefOf& refOf,
+                              const WithReference& withReference,
+                              const QualityGuardOptions& options, FittingGeometry& geom)
 {
     QualityGuardResult res;
     const label nP = mesh.nPoints();
@@ -97,9 +104,8 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     // search in cFaces), so a guard over a small region needs little memory.
     std::vector<label> cellSlot(nC, noLabel);
     std::vector<char> candidateFace(nF, 0);
-    for (label p = 0; p < nP; ++p)
+    for (label p : moved)
     {
-        if (mesh.points[p] == reference[p]) continue;
         for (label c : addr.pointCells[p]) cellSlot[c] = 0;
     }
     std::vector<label> cCells, cFaces;
@@ -116,33 +122,41 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     }
     std::vector<FaceFigures> refFig(cFaces.size());
     std::vector<char> bad(nF, 0);
-    {
-        // Reference shape of the candidate cells, their face figures computed per cell
-        // (not kept for the whole mesh); other cells are the same in both.
-        std::vector<CellFigures> refCell(cCells.size());
-        tbb::parallel_for(std::size_t(0), cCells.size(),
-                          [&](std::size_t i)
-                          {
-                              const label c = cCells[i];
-                              refCell[i] = cellShape(mesh, addr, reference, c);
-                          });
-        auto refShape = [&](label c) -> const CellFigures&
-        { return cellSlot[c] != noLabel ? refCell[cellSlot[c]] : geom.cells[c]; };
-        tbb::parallel_for(std::size_t(0), cFaces.size(),
-                          [&](std::size_t i)
-                          {
-                              const label f = cFaces[i];
-                              const bool internal = f < mesh.nInternalFaces();
-                              Point refCentre;
-                              Vector refArea;
-                              faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
-                              refFig[i] = faceFigures(
-                                  mesh, reference, f, refCentre, refArea, refShape(mesh.owner[f]),
-                                  internal ? &refShape(mesh.neighbour[f]) : nullptr);
-                              bad[f] = failsBound(faceFigures(mesh, mesh.points, geom, f),
-                                                  refFig[i], cosBound, options.maxSkewness);
-                          });
-    }
+    withReference(
+        [&](const std::vector<Point>& reference)
+        {
+            // Reference shape of the candidate cells, their face figures computed per cell
+            // (not kept for the whole mesh); other cells are the same in both.
+            std::vector<CellFigures> refCell(cCells.size());
+            tbb::parallel_for(std::size_t(0), cCells.size(),
+                              [&](std::size_t i)
+                              {
+                                  const label c = cCells[i];
+                                  refCell[i] = cellShape(mesh, addr, reference, c);
+                              });
+            auto refShape = [&](label c) -> const CellFigures&
+            { return cellSlot[c] != noLabel ? refCell[cellSlot[c]] : geom.cells[c]; };
+            tbb::parallel_for(std::size_t(0), cFaces.size(),
+                              [&](std::size_t i)
+                              {
+                                  const label f = cFaces[i];
+                                  const bool internal = f < mesh.nInternalFaces();
+                                  Point refCentre;
+                                  Vector refArea;
+                                  faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
+                                  refFig[i] = faceFigures(mesh, reference, f, refCentre, refArea,
+                                                          refShape(mesh.owner[f]),
+                                                          internal ? &refShape(mesh.neighbour[f])
+                                                                   : nullptr);
+                              });
+        });
+    tbb::parallel_for(std::size_t(0), cFaces.size(),
+                      [&](std::size_t i)
+                      {
+                          const label f = cFaces[i];
+                          bad[f] = failsBound(faceFigures(mesh, mesh.points, geom, f), refFig[i],
+                                              cosBound, options.maxSkewness);
+                      });
     std::vector<label> badFaces;
     for (label f : cFaces)
     {
@@ -154,7 +168,7 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     // The points blended back so far: their fitted position and alpha (1: fitted position,
     // 0: reference position); every other point is at its fitted position, alpha 1.
     std::vector<label> blendIndex(nP, noLabel);
-    std::vector<Point> fitted;
+    std::vector<Point> fitted, refPos;
     std::vector<double> alpha;
     auto alphaOf = [&](label p) { return blendIndex[p] == noLabel ? 1.0 : alpha[blendIndex[p]]; };
     std::vector<char> pointMark(nP, 0), cellMark(nC, 0), faceMark(nF, 0);
@@ -194,11 +208,13 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
             {
                 blendIndex[v] = static_cast<label>(fitted.size());
                 fitted.push_back(mesh.points[v]);
+                refPos.push_back(refOf(v));
                 alpha.push_back(1.0);
             }
             const label k = blendIndex[v];
             alpha[k] = alpha[k] > 0.2 ? alpha[k] - 0.25 : 0.0;
-            mesh.points[v] = reference[v] + alpha[k] * (fitted[k] - reference[v]);
+            geom.recordStart(v, mesh.points[v]);
+            mesh.points[v] = refPos[k] + alpha[k] * (fitted[k] - refPos[k]);
             for (label c : addr.pointCells[v])
             {
                 if (!cellMark[c])
@@ -284,5 +300,59 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
         res.releaseLog.insert(res.releaseLog.begin(), os.str());
     }
     return res;
+}
+} // namespace
+
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
+                                const std::vector<Point>& reference,
+                                const QualityGuardOptions& options, FittingGeometry& geom)
+{
+    std::vector<label> moved;
+    for (label p = 0; p < mesh.nPoints(); ++p)
+    {
+        if (mesh.points[p] != reference[p]) moved.push_back(p);
+    }
+    return guardMoved(
+        mesh, addr, moved, [&](label p) -> const Point& { return reference[p]; },
+        [&](const auto& fn) { fn(reference); }, options, geom);
+}
+
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
+                                const PointJournal& reference, const QualityGuardOptions& options,
+                                FittingGeometry& geom)
+{
+    // The journal's moved points by point (for the look-up) and their start positions.
+    std::vector<label> order(reference.points.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<label>(i);
+    std::sort(order.begin(), order.end(),
+              [&](label a, label b) { return reference.points[a] < reference.points[b]; });
+    std::vector<label> moved, sortedPoints(order.size());
+    std::vector<Point> movedStart;
+    for (std::size_t i = 0; i < order.size(); ++i)
+    {
+        const label p = reference.points[order[i]];
+        sortedPoints[i] = p;
+        if (mesh.points[p] == reference.start[order[i]]) continue;
+        moved.push_back(p);
+        movedStart.push_back(reference.start[order[i]]);
+    }
+    // A point not in the journal has not moved: its reference is where it is.
+    auto refOf = [&](label p) -> Point
+    {
+        const auto it = std::lower_bound(sortedPoints.begin(), sortedPoints.end(), p);
+        if (it == sortedPoints.end() || *it != p) return mesh.points[p];
+        return reference.start[order[it - sortedPoints.begin()]];
+    };
+    // The reference figures are made on mesh.points with the moved points put back for the
+    // time (the same numbers as from a full copy), then the fitted positions restored.
+    auto withReference = [&](const auto& fn)
+    {
+        for (std::size_t i = 0; i < moved.size(); ++i)
+            std::swap(mesh.points[moved[i]], movedStart[i]);
+        fn(mesh.points);
+        for (std::size_t i = 0; i < moved.size(); ++i)
+            std::swap(mesh.points[moved[i]], movedStart[i]);
+    };
+    return guardMoved(mesh, addr, moved, refOf, withReference, options, geom);
 }
 } // namespace pm

@@ -45,4 +45,10 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
 QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
                                 const std::vector<Point>& reference,
                                 const QualityGuardOptions& options, FittingGeometry& geom);
+// The same with the reference given as the points that moved since journal was opened and
+// their positions then (every other point is at its reference position); the same result
+// as with a full copy of the points then.
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
+                                const PointJournal& reference, const QualityGuardOptions& options,
+                                FittingGeometry& geom);
 } // namespace pm

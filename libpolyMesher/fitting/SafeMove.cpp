@@ -61,6 +61,7 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     {
         const label p = moved[i];
         oldPos[i] = mesh.points[p];
+        geom.recordStart(p, oldPos[i]);
         mesh.points[p] = target(i);
     }
     geom.update(mesh, addr, moved);

@@ -220,6 +220,7 @@ UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::
         {
             if (mesh.points[p] != synced[p])
             {
+                geom.recordStart(p, synced[p]);
                 movedSinceSync.push_back(p);
                 synced[p] = mesh.points[p];
             }

@@ -3,6 +3,7 @@
 #include "TestMeshes.hpp"
 #include "fitting/CellGeometry.hpp"
 #include "fitting/QualityGuard.hpp"
+#include "fitting/SafeMove.hpp"
 
 using namespace pm;
 
@@ -62,4 +63,52 @@ TEST(QualityGuard, FaceSkewnessMatchesMeshStats)
     for (label f = 0; f < m.nFaces(); ++f)
         maxSkew = std::max(maxSkew, faceSkewness(m, m.points, centres, f));
     EXPECT_NEAR(maxSkew, meshStats(m, addr).maxSkewness, 1e-12);
+}
+
+// The journal (sparse) reference gives the same mesh, bit for bit, as a full copy of the
+// points at the start: moves recorded through moveSafely, a bad point among them.
+TEST(QualityGuard, JournalReferenceMatchesFullCopy)
+{
+    PolyMesh m = test::hexBlock(5, 0.0, 1.0);
+    const MeshAddressing addr(m);
+    test::perturbInterior(m, addr.isBoundaryPoint, 0.03, 3);
+    const std::vector<Point> start = m.points;
+    std::vector<label> movers;
+    std::vector<Point> trial;
+    for (label q = 0; q < m.nPoints(); ++q)
+    {
+        if ((m.points[q] - Point(0.4, 0.4, 0.4)).norm() < 0.25 && !addr.isBoundaryPoint[q])
+        {
+            movers.push_back(q);
+            trial.push_back(m.points[q] + Point(0.16, 0.15, 0.0));
+        }
+    }
+    ASSERT_GT(movers.size(), 1u);
+    QualityGuardOptions opt;
+    opt.maxSkewness = 0.3;
+    opt.maxNonOrtho = 20.0;
+    SafeMoveOptions safe;
+    safe.minTetQuality = 0.0;
+
+    PolyMesh dense = m;
+    FittingGeometry geomDense(dense, addr);
+    std::vector<Point> trialDense = trial;
+    moveSafely(dense, addr, movers, trialDense, safe, geomDense);
+    const QualityGuardResult rd = guardQuality(dense, addr, start, opt, geomDense);
+
+    FittingGeometry geom(m, addr);
+    PointJournal journal(m.nPoints());
+    QualityGuardResult rs;
+    {
+        const JournalScope recording(geom, journal);
+        moveSafely(m, addr, movers, trial, safe, geom);
+        EXPECT_EQ(journal.points.size(), movers.size());
+        rs = guardQuality(m, addr, journal, opt, geom);
+    }
+    EXPECT_GT(rd.nBadFacesBefore, 0);
+    EXPECT_GT(rd.nBlendedPoints, 0);
+    EXPECT_EQ(rs.nBadFacesBefore, rd.nBadFacesBefore);
+    EXPECT_EQ(rs.nBadFacesAfter, rd.nBadFacesAfter);
+    EXPECT_EQ(rs.nBlendedPoints, rd.nBlendedPoints);
+    EXPECT_EQ(m.points, dense.points);
 }
