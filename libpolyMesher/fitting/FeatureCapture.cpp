@@ -584,14 +584,21 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                       [&](std::size_t i)
                       { onSurface[i] = onRegion.project(back[i], mesh.points[back[i]]); });
     label nOff = 0;
-    for (std::size_t i = 0; i < back.size(); ++i) nOff += onSurface[i] != mesh.points[back[i]];
+    std::vector<char> wasOff(back.size(), 0);
+    for (std::size_t i = 0; i < back.size(); ++i)
+    {
+        wasOff[i] = onSurface[i] != mesh.points[back[i]];
+        nOff += wasOff[i];
+    }
     // Short moves: one step and one retry.
     FeatureCaptureOptions backOptions = options;
     backOptions.nSteps = 1;
     backOptions.nRetries = 1;
-    const MoveOutcome ob =
-        moveOntoTargets(mesh, addr, onRegion, back, onSurface, held, backOptions, geom);
-    res.nReprojected = nOff - ob.nGaveUp;
+    moveOntoTargets(mesh, addr, onRegion, back, onSurface, held, backOptions, geom);
+    // Counted on the points that were off (a move may also push an on-surface neighbour).
+    res.nReprojected = 0;
+    for (std::size_t i = 0; i < back.size(); ++i)
+        res.nReprojected += wasOff[i] && mesh.points[back[i]] == onSurface[i];
     info() << "    feature chains: " << res.nCurves << " curves (" << res.nConcaveCurves
            << " concave), " << fc.nodes.size() << " nodes; " << mc.nCapturedNodes << " nodes and "
            << res.nChains << " curves found on the mesh; " << res.nCornerPoints + res.nEdgePoints
@@ -601,7 +608,10 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                << res.worstGaveUp.z() << "), " << res.worstGaveUpRelative
                << " of the local cell size from its place)";
     info() << "; " << res.nReprojected << " of " << nOff
-           << " points around them off their surface region put back on it\n";
+           << " points around them off their surface region put back on it";
+    if (mc.nShortCurves > 0)
+        info() << "; " << mc.nShortCurves << " curves shorter than the cell size not followed";
+    info() << '\n';
     return res;
 }
 } // namespace pm

@@ -214,9 +214,35 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
     // A node may sit in several colliding cells: each (node, point) once.
     std::sort(pairs.begin(), pairs.end());
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    // Curves shorter than the cell size around their ends are below what the mesh can
+    // resolve (slivers and small chamfers of CAD exports): not followed, and a node left
+    // with no followed curve takes no point. The size at a node is that of its nearest
+    // mesh point within reach.
+    std::vector<double> nodeSize(nN, 0.0), nodeDistance(nN, GREAT);
+    for (const auto& [tier, d, n, p] : pairs)
+    {
+        const double dn = (mesh.points[p] - fc.nodes[n]).norm();
+        if (dn < nodeDistance[n]) nodeDistance[n] = dn, nodeSize[n] = size[p];
+    }
+    std::vector<char> followed(fc.curves.size(), 1);
+    std::vector<int> nodeFollowed(nN, 0);
+    for (std::size_t ci = 0; ci < fc.curves.size(); ++ci)
+    {
+        const FeatureCurve& c = fc.curves[ci];
+        const double local = std::max(nodeSize[c.startNode], nodeSize[c.endNode]);
+        if (c.length() < options.minCurveLength * local)
+        {
+            followed[ci] = 0;
+            ++res.nShortCurves;
+            continue;
+        }
+        ++nodeFollowed[c.startNode];
+        ++nodeFollowed[c.endNode];
+    }
     std::vector<char> taken(nP, 0);
     for (const auto& [tier, d, n, p] : pairs)
     {
+        if (nodeFollowed[n] == 0) continue;
         if (res.nodePoint[n] != noLabel || taken[p]) continue;
         res.nodePoint[n] = p;
         taken[p] = 1;
@@ -281,6 +307,7 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
             if (res.nodePoint[n] != noLabel) used[res.nodePoint[n]] = 1;
         for (label ci : order)
         {
+            if (!followed[ci]) continue;
             const FeatureCurve& curve = fc.curves[ci];
             // Directions of the curve at its two ends, for the first and last edges.
             const Vector startDir =
@@ -398,9 +425,10 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
             }
         }
         if (round == 0 || res.nCapturedCurves > bestRes.nCapturedCurves) bestRes = res;
-        if (bestRes.nCapturedCurves == static_cast<label>(fc.curves.size())) break;
+        if (bestRes.nCapturedCurves == static_cast<label>(fc.curves.size()) - res.nShortCurves)
+            break;
         std::stable_partition(order.begin(), order.end(),
-                              [&](label ci) { return res.chains[ci].empty(); });
+                              [&](label ci) { return followed[ci] && res.chains[ci].empty(); });
     }
     return bestRes;
 }

@@ -11,8 +11,9 @@
 // boundary faces of one cell is cheap along a convex curve (that cell is the corner
 // cell) and dear along a concave one (it would be pinched). Chains never share points
 // except at nodes (so they cannot cross), and curves left without a path go first in a
-// second round. The chain points are then snapped onto the curve in their order along
-// it (snapTargets).
+// second round. Curves shorter than the local cell size are left out, and nodes that
+// keep no curve take no point. The chain points are then snapped onto the curve in their order
+// along it (snapTargets).
 #pragma once
 
 #include <vector>
@@ -50,6 +51,9 @@ struct FeatureChainOptions
     double maxSnapDistance = 3.0; // node to mesh point, times the local size
     double corridor = 1.0;        // curve to chain points, times the local size
     double distanceWeight = 20.0; // edge cost: length * (1 + w * (distance / size)^2)
+    // Curves shorter than this many cell sizes (the larger at its two ends) are not
+    // followed: features below the mesh's resolution are tolerated, not resolved.
+    double minCurveLength = 1.0;
 };
 
 struct MeshFeatureChains
@@ -58,6 +62,7 @@ struct MeshFeatureChains
     std::vector<std::vector<label>> chains; // per curve: mesh points start..end (empty: none)
     label nCapturedNodes = 0;
     label nCapturedCurves = 0;
+    label nShortCurves = 0; // not followed: shorter than minCurveLength
 };
 
 // size: local (cell) size per mesh point; pointRegions: per mesh point, how many

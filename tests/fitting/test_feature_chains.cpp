@@ -108,6 +108,30 @@ TEST(FeatureChains, OnAnAlignedBlockTheChainsAreTheBlockEdges)
     for (label p = 0; p < m.nPoints(); ++p) EXPECT_LE(uses[p], 1);
 }
 
+// Curves shorter than minCurveLength cell sizes are not followed and their nodes take
+// no point; the box's edges are 2 long, its mesh's cells 1/3.
+TEST(FeatureChains, CurvesShorterThanTheCellSizeAreNotFollowed)
+{
+    const PolyMesh m = test::hexBlock(6, -1.0, 1.0);
+    const MeshAddressing addr(m);
+    const TriSurface box = test::boxSurface(3, 1.0, false);
+    const FeatureCurves fc = featureCurves(box, findFeatureEdges(box).chains);
+    const std::vector<double> size(m.nPoints(), 1.0 / 3.0);
+    FeatureChainOptions o;
+    o.minCurveLength = 5.0; // 5/3 < 2: all followed
+    const MeshFeatureChains kept = findMeshChains(m, addr, fc, size, {}, o);
+    EXPECT_EQ(kept.nShortCurves, 0);
+    EXPECT_EQ(kept.nCapturedCurves, 12);
+    EXPECT_EQ(kept.nCapturedNodes, 8);
+    o.minCurveLength = 7.0; // 7/3 > 2: none
+    const MeshFeatureChains dropped = findMeshChains(m, addr, fc, size, {}, o);
+    EXPECT_EQ(dropped.nShortCurves, 12);
+    EXPECT_EQ(dropped.nCapturedCurves, 0);
+    EXPECT_EQ(dropped.nCapturedNodes, 0);
+    for (const auto& chain : dropped.chains) EXPECT_TRUE(chain.empty());
+    for (label p : dropped.nodePoint) EXPECT_EQ(p, noLabel);
+}
+
 namespace
 {
 int uncoveredOnAllCurves(const PolyMesh& m, const TriSurface& s, double relTol)
