@@ -13,10 +13,12 @@ namespace
 {
 // Worst cos(non-orthogonality) over the faces of each of cells (boundary faces count
 // as 1); faces: the internal faces of those cells (ascending; empty: all internal
-// faces), whose cosines go to faceCos first, by index into faces.
+// faces), whose cosines go to faceCos first, by index into faces; faceSlot: that index
+// per internal face (when faces is not empty).
 void cellWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
                       const std::vector<label>& cells, const std::vector<label>& faces,
-                      std::vector<double>& faceCos, std::vector<double>& worst)
+                      const std::vector<label>& faceSlot, std::vector<double>& faceCos,
+                      std::vector<double>& worst)
 {
     const label nI = mesh.nInternalFaces();
     const bool all = faces.empty();
@@ -40,11 +42,7 @@ void cellWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr, const Fi
                           for (label f : addr.cellFaces[c])
                           {
                               if (f >= nI) continue;
-                              const std::size_t k =
-                                  all ? std::size_t(f)
-                                      : std::size_t(
-                                            std::lower_bound(faces.begin(), faces.end(), f) -
-                                            faces.begin());
+                              const std::size_t k = all ? std::size_t(f) : std::size_t(faceSlot[f]);
                               w = std::min(w, faceCos[k]);
                           }
                           worst[c] = w;
@@ -145,19 +143,22 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         for (label c = 0; c < mesh.nCells(); ++c) activeCells[c] = c;
     }
     std::vector<label> activeFaces; // empty: every internal face
+    std::vector<label> faceSlot;    // index into activeFaces per internal face
     if (static_cast<label>(activeCells.size()) != mesh.nCells())
     {
-        std::vector<char> faceIn(mesh.nInternalFaces(), 0);
+        faceSlot.assign(mesh.nInternalFaces(), noLabel);
         for (label c : activeCells)
         {
             for (label f : addr.cellFaces[c])
             {
-                if (f < mesh.nInternalFaces()) faceIn[f] = 1;
+                if (f < mesh.nInternalFaces()) faceSlot[f] = 0;
             }
         }
         for (label f = 0; f < mesh.nInternalFaces(); ++f)
         {
-            if (faceIn[f]) activeFaces.push_back(f);
+            if (faceSlot[f] == noLabel) continue;
+            faceSlot[f] = static_cast<label>(activeFaces.size());
+            activeFaces.push_back(f);
         }
     }
     std::vector<double> faceCos;
@@ -166,7 +167,8 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     trial.resize(nActive);
     for (int it = 0; it < options.nIterations; ++it)
     {
-        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceCos, worstBefore);
+        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceSlot, faceCos,
+                         worstBefore);
         tbb::parallel_for(std::size_t(0), nActive,
                           [&](std::size_t i)
                           {
@@ -210,7 +212,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
 
         // Quality guard: undo moves that made the worst face around a point worse
         // than both its old worst and the guard angle (only a point that moved can).
-        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceCos, worstAfter);
+        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceSlot, faceCos, worstAfter);
         undo.assign(movedPoints.size(), 0);
         tbb::parallel_for(std::size_t(0), movedPoints.size(),
                           [&](std::size_t k)
