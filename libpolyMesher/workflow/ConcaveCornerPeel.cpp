@@ -16,9 +16,7 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
         if (!h.hit()) return false;
         auto unitNormal = [&](label ti)
         {
-            const auto& t = surface.triangles[ti];
-            const Vector n = (surface.points[t[1]] - surface.points[t[0]])
-                                 .cross(surface.points[t[2]] - surface.points[t[0]]);
+            const Vector n = surface.areaNormal(ti);
             const double len = n.norm();
             return len > VSMALL ? Vector(n / len) : Vector(Vector::Zero());
         };

@@ -3,6 +3,8 @@
 // by sampling every feature curve for mesh edges lying on it.
 #include <gtest/gtest.h>
 
+#include "CurveCoverage.hpp"
+
 #include <iostream>
 
 #include "TestMeshes.hpp"
@@ -12,45 +14,7 @@
 #include "surface/FeatureEdges.hpp"
 
 using namespace pm;
-
-namespace
-{
-// Samples of curve (polyline) not covered by a boundary mesh edge whose two ends lie on
-// the curve within tol (and that runs along it).
-int uncoveredOnCurve(const PolyMesh& m, const MeshAddressing& addr, const FeatureCurve& c,
-                     double tol, int nSamples = 40)
-{
-    std::vector<std::pair<double, double>> spans;
-    for (label p : addr.boundaryPoints)
-    {
-        double dp;
-        const double sp = c.nearestParameter(m.points[p], dp);
-        if (dp > tol) continue;
-        for (label q : addr.boundaryPointPoints[p])
-        {
-            double dq;
-            if (q < p) continue;
-            const double sq = c.nearestParameter(m.points[q], dq);
-            if (dq > tol) continue;
-            // The edge's middle on the curve too (a chord across a bend is not on it).
-            double dm;
-            c.nearestParameter(0.5 * (m.points[p] + m.points[q]), dm);
-            const double len = (m.points[p] - m.points[q]).norm();
-            if (dm > tol + 0.05 * len) continue;
-            spans.emplace_back(std::min(sp, sq), std::max(sp, sq));
-        }
-    }
-    int uncovered = 0;
-    for (int i = 1; i < nSamples; ++i)
-    {
-        const double s = c.length() * i / nSamples;
-        bool covered = false;
-        for (auto [lo, hi] : spans) covered = covered || (s >= lo - 1e-9 && s <= hi + 1e-9);
-        uncovered += !covered;
-    }
-    return uncovered;
-}
-} // namespace
+using pm::test::uncoveredOnCurve;
 
 TEST(FeatureCurves, BoxHasTwelveConvexCurvesBetweenEightNodes)
 {

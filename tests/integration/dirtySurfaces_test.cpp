@@ -5,6 +5,8 @@
 // chosen wrongly or a wall fitted to the wrong copy shows there.
 #include <gtest/gtest.h>
 
+#include "IntegrationHelpers.hpp"
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,36 +24,12 @@
 #include "surface/SurfacePrimitives.hpp"
 
 namespace fs = std::filesystem;
+using namespace pm::itest;
 using namespace pm;
 
 namespace
 {
 const fs::path binDir = PM_BIN_DIR;
-
-struct CommandResult
-{
-    int status = 0;
-    std::string output;
-};
-
-CommandResult run(const std::string& command)
-{
-    CommandResult r;
-    FILE* p = popen((command + " 2>&1").c_str(), "r");
-    if (!p) return {-1, "popen failed"};
-    char buffer[4096];
-    while (fgets(buffer, sizeof buffer, p)) r.output += buffer;
-    const int status = pclose(p);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
-
-double figure(const std::string& log, const std::string& pattern)
-{
-    std::smatch m;
-    if (!std::regex_search(log, m, std::regex(pattern))) return -1;
-    return std::stod(m[1]);
-}
 
 // The volumes on paper are of the exact shapes; the triangulations lose a little.
 constexpr double sphereVolume(double r)

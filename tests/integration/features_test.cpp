@@ -6,6 +6,10 @@
 // "Mesh OK", and the mesh must be the same bytes with 1 and 2 threads.
 #include <gtest/gtest.h>
 
+#include "../fitting/CurveCoverage.hpp"
+
+#include "IntegrationHelpers.hpp"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -26,45 +30,14 @@
 #include "surface/SurfaceIO.hpp"
 
 namespace fs = std::filesystem;
+using namespace pm::itest;
 using namespace pm;
+using pm::test::uncoveredOnCurve;
 
 namespace
 {
 const fs::path binDir = PM_BIN_DIR;
 const fs::path sharedDir = PM_SHARED_DIR;
-
-struct CommandResult
-{
-    int status = 0;
-    std::string output;
-};
-
-CommandResult run(const std::string& command)
-{
-    CommandResult r;
-    FILE* p = popen((command + " 2>&1").c_str(), "r");
-    if (!p) return {-1, "popen failed"};
-    char buffer[4096];
-    while (fgets(buffer, sizeof buffer, p)) r.output += buffer;
-    const int status = pclose(p);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
-
-std::string readAll(const fs::path& file)
-{
-    std::ifstream in(file, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-double figure(const std::string& log, const std::string& pattern)
-{
-    std::smatch m;
-    if (!std::regex_search(log, m, std::regex(pattern))) return -1;
-    return std::stod(m[1]);
-}
 
 fs::path scratchDir(const std::string& name)
 {
@@ -73,39 +46,6 @@ fs::path scratchDir(const std::string& name)
     fs::remove_all(to);
     fs::create_directories(to / "system");
     return to;
-}
-
-// Samples along a feature curve not covered by a boundary mesh edge whose ends and
-// middle lie on the curve within tol.
-int uncoveredOnCurve(const PolyMesh& m, const MeshAddressing& addr, const FeatureCurve& c,
-                     double tol, int nSamples = 40)
-{
-    std::vector<std::pair<double, double>> spans;
-    for (label p : addr.boundaryPoints)
-    {
-        double dp;
-        const double sp = c.nearestParameter(m.points[p], dp);
-        if (dp > tol) continue;
-        for (label q : addr.boundaryPointPoints[p])
-        {
-            double dq, dm;
-            if (q < p) continue;
-            const double sq = c.nearestParameter(m.points[q], dq);
-            if (dq > tol) continue;
-            c.nearestParameter(0.5 * (m.points[p] + m.points[q]), dm);
-            if (dm > tol + 0.05 * (m.points[p] - m.points[q]).norm()) continue;
-            spans.emplace_back(std::min(sp, sq), std::max(sp, sq));
-        }
-    }
-    int uncovered = 0;
-    for (int i = 1; i < nSamples; ++i)
-    {
-        const double s = c.length() * i / nSamples;
-        bool covered = false;
-        for (auto [lo, hi] : spans) covered = covered || (s >= lo - 1e-9 && s <= hi + 1e-9);
-        uncovered += !covered;
-    }
-    return uncovered;
 }
 
 struct CurveCoverage
@@ -170,14 +110,6 @@ Meshed runPolyMesher(const fs::path& caseDir, int nThreads)
     r.fidelityMax = figure(c.output, "fidelity: .*distance to the surface / local size: max "
                                      "([0-9.eE+-]+)");
     return r;
-}
-
-std::string polyMeshBytes(const fs::path& caseDir)
-{
-    std::string all;
-    for (const char* f : {"points", "faces", "owner", "neighbour", "boundary"})
-        all += readAll(caseDir / "constant" / "polyMesh" / f);
-    return all;
 }
 
 void expectOpenFoamMeshOk(const fs::path& caseDir)

@@ -4,6 +4,8 @@
 // solvers run on the pipe-bend mesh.
 #include <gtest/gtest.h>
 
+#include "IntegrationHelpers.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -15,30 +17,13 @@
 #include <string>
 
 namespace fs = std::filesystem;
+using namespace pm::itest;
 
 namespace
 {
 const fs::path binDir = PM_BIN_DIR;
 const fs::path sourceDir = PM_SOURCE_DIR;
 const fs::path sharedDir = PM_SHARED_DIR;
-
-struct CommandResult
-{
-    int status = 0;
-    std::string output;
-};
-
-CommandResult run(const std::string& command)
-{
-    CommandResult r;
-    FILE* p = popen((command + " 2>&1").c_str(), "r");
-    if (!p) return {-1, "popen failed"};
-    char buffer[4096];
-    while (fgets(buffer, sizeof buffer, p)) r.output += buffer;
-    const int status = pclose(p);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
 
 bool haveOpenFoam()
 {
@@ -66,31 +51,6 @@ fs::path scratchCase(const fs::path& from, const std::string& name)
     }
     fs::permissions(to, fs::perms::owner_all, fs::perm_options::add);
     return to;
-}
-
-std::string readAll(const fs::path& file)
-{
-    std::ifstream in(file, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::string polyMeshBytes(const fs::path& caseDir)
-{
-    std::string all;
-    for (const char* f : {"points", "faces", "owner", "neighbour", "boundary"})
-    {
-        all += readAll(caseDir / "constant" / "polyMesh" / f);
-    }
-    return all;
-}
-
-double figure(const std::string& log, const std::string& pattern)
-{
-    std::smatch m;
-    if (!std::regex_search(log, m, std::regex(pattern))) return -1;
-    return std::stod(m[1]);
 }
 
 // Runs polyMesher on the case and asserts OpenFOAM's checkMesh says Mesh OK.
