@@ -143,27 +143,6 @@ CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
         [&](std::size_t i) -> const Vector& { return fb.area[i]; });
 }
 
-namespace
-{
-// cellShape, also storing the areas of the faces cell c owns (a face's owner is
-// recomputed whenever the face changes, so every face area stays up to date).
-CellFigures cellShapeStoringAreas(const PolyMesh& mesh, const MeshAddressing& addr,
-                                  const std::vector<Point>& points, label c,
-                                  std::vector<Vector>& faceAreas)
-{
-    const auto faces = addr.cellFaces[c];
-    FaceBuffer fb(faces.size());
-    for (std::size_t i = 0; i < faces.size(); ++i)
-    {
-        faceCentreAndArea(points, mesh.face(faces[i]), fb.centre[i], fb.area[i]);
-        if (mesh.owner[faces[i]] == c) faceAreas[faces[i]] = fb.area[i];
-    }
-    return shapeFromFaces(
-        mesh, faces, c, points, [&](std::size_t i) -> const Point& { return fb.centre[i]; },
-        [&](std::size_t i) -> const Vector& { return fb.area[i]; });
-}
-} // namespace
-
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points,
                                const std::vector<Point>& faceCentres,
@@ -186,11 +165,17 @@ void FittingGeometry::build(const PolyMesh& mesh, const MeshAddressing& addr,
 {
     const label nF = mesh.nFaces();
     const label nC = mesh.nCells();
+    faceCentres.resize(nF);
     faceAreas.resize(nF);
     cells.resize(nC);
+    tbb::parallel_for(label(0), nF,
+                      [&](label f)
+                      { faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]); });
     tbb::parallel_for(label(0), nC,
-                      [&](label c)
-                      { cells[c] = cellShapeStoringAreas(mesh, addr, points, c, faceAreas); });
+                      [&](label c) {
+                          cells[c] =
+                              cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
+                      });
 }
 
 void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
@@ -198,19 +183,21 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
 {
     if (movedPoints.empty()) return;
     const std::vector<Point>& points = mesh.points;
-    // Many points moved: a pass over all faces and cells, recomputing the cells with a
-    // moved point, is cheaper than collecting them.
+    pointMark_.resize(mesh.nPoints(), 0);
+    for (label p : movedPoints) pointMark_[p] = 1;
+    faceMark_.resize(mesh.nFaces(), 0);
+    // Many points moved: a pass over all faces and cells is cheaper than collecting them.
     if (movedPoints.size() * 8 > mesh.points.size())
     {
-        pointMark_.assign(mesh.nPoints(), 0);
-        for (label p : movedPoints) pointMark_[p] = 1;
-        faceMark_.resize(mesh.nFaces());
         tbb::parallel_for(label(0), mesh.nFaces(),
                           [&](label f)
                           {
                               char moved = 0;
                               for (label v : mesh.face(f)) moved |= pointMark_[v];
                               faceMark_[f] = moved;
+                              if (moved)
+                                  faceCentreAndArea(points, mesh.face(f), faceCentres[f],
+                                                    faceAreas[f]);
                           });
         tbb::parallel_for(label(0), mesh.nCells(),
                           [&](label c)
@@ -218,31 +205,52 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
                               char moved = 0;
                               for (label f : addr.cellFaces[c]) moved |= faceMark_[f];
                               if (moved)
-                                  cells[c] =
-                                      cellShapeStoringAreas(mesh, addr, points, c, faceAreas);
+                                  cells[c] = cellShapeFromFaces(mesh, addr, points, faceCentres,
+                                                                faceAreas, c);
                           });
         std::fill(faceMark_.begin(), faceMark_.end(), 0);
-        return;
     }
-    // The cells of the moved points hold every face that changed (with its owner).
-    cellMark_.resize(mesh.nCells(), 0);
-    dirtyCells_.clear();
-    for (label p : movedPoints)
+    else
     {
-        for (label c : addr.pointCells[p])
+        // The cells of the moved points hold every face that changed.
+        cellMark_.resize(mesh.nCells(), 0);
+        dirtyCells_.clear();
+        dirtyFaces_.clear();
+        for (label p : movedPoints)
         {
-            if (cellMark_[c]) continue;
-            cellMark_[c] = 1;
-            dirtyCells_.push_back(c);
+            for (label c : addr.pointCells[p])
+            {
+                if (cellMark_[c]) continue;
+                cellMark_[c] = 1;
+                dirtyCells_.push_back(c);
+                for (label f : addr.cellFaces[c])
+                {
+                    if (faceMark_[f]) continue;
+                    char moved = 0;
+                    for (label v : mesh.face(f)) moved |= pointMark_[v];
+                    if (!moved) continue;
+                    faceMark_[f] = 1;
+                    dirtyFaces_.push_back(f);
+                }
+            }
         }
+        tbb::parallel_for(std::size_t(0), dirtyFaces_.size(),
+                          [&](std::size_t i)
+                          {
+                              const label f = dirtyFaces_[i];
+                              faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]);
+                          });
+        tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
+                          [&](std::size_t i)
+                          {
+                              const label c = dirtyCells_[i];
+                              cells[c] =
+                                  cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
+                          });
+        for (label c : dirtyCells_) cellMark_[c] = 0;
+        for (label f : dirtyFaces_) faceMark_[f] = 0;
     }
-    tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
-                      [&](std::size_t i)
-                      {
-                          const label c = dirtyCells_[i];
-                          cells[c] = cellShapeStoringAreas(mesh, addr, points, c, faceAreas);
-                      });
-    for (label c : dirtyCells_) cellMark_[c] = 0;
+    for (label p : movedPoints) pointMark_[p] = 0;
 }
 
 void cellCentres(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<Point>& points,
@@ -307,7 +315,7 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
     tbb::parallel_for(label(0), nF,
                       [&](label f)
                       {
-                          const Point cf = FittingGeometry::faceCentre(mesh, f);
+                          const Point& cf = geom.faceCentres[f];
                           const Vector& sf = geom.faceAreas[f];
                           const Point& cp = shapes[mesh.owner[f]].centre;
                           if (f < nI)
@@ -348,7 +356,7 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
         if (shapes[c].minTetVolume > 0.0) continue;
         for (label f : addr.cellFaces[c])
         {
-            const Point cf = FittingGeometry::faceCentre(mesh, f);
+            const Point& cf = geom.faceCentres[f];
             const double sign = mesh.owner[f] == c ? -1.0 : 1.0;
             const auto fv = mesh.face(f);
             for (std::size_t k = 0; k < fv.size(); ++k)

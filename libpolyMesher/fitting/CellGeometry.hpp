@@ -30,12 +30,6 @@ struct CellFigures
 CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
                       const std::vector<Point>& points, label c);
 
-// Face areas and the shape of every cell for one set of point positions. The fitting
-// keeps one up to date while it moves points: only the faces and cells around moved
-// points are recomputed, with the same arithmetic as cellShape, so the figures are bit
-// for bit those a full recomputation would give. Face centres are not kept (a cell
-// computes its faces' centres when its shape is made; faceCentre gives one), which
-// saves a vector per face on large meshes.
 // The points that moved since the journal was opened and their positions then, in the
 // order of their first move: a sparse reference for the quality guard, instead of a copy
 // of every point. Every writer of mesh.points in the fitting records here (through
@@ -56,8 +50,15 @@ struct PointJournal
     }
 };
 
+// Face centres and areas and the shape of every cell for one set of point positions. The
+// fitting keeps one up to date while it moves points: only the faces with a moved point and
+// the cells around them are recomputed, with the same arithmetic as cellShape, so the
+// figures are bit for bit those a full recomputation would give. Each face is computed
+// once, not once per cell: face centres were the top of the fitting's profile when every
+// cell made its own.
 struct FittingGeometry
 {
+    std::vector<Point> faceCentres;
     std::vector<Vector> faceAreas;
     std::vector<CellFigures> cells;
     // Open journals (innermost last); see JournalScope.
@@ -85,20 +86,14 @@ struct FittingGeometry
     bool valid(const PolyMesh& mesh) const
     {
         return static_cast<label>(cells.size()) == mesh.nCells() &&
-               static_cast<label>(faceAreas.size()) == mesh.nFaces();
+               static_cast<label>(faceAreas.size()) == mesh.nFaces() &&
+               static_cast<label>(faceCentres.size()) == mesh.nFaces();
     }
-    // Centre of face f at mesh.points (the same arithmetic as the area's).
-    static Point faceCentre(const PolyMesh& mesh, label f)
-    {
-        Point c;
-        Vector a;
-        faceCentreAndArea(mesh.points, mesh.face(f), c, a);
-        return c;
-    }
+    const Point& faceCentre(label f) const { return faceCentres[f]; }
 
 private:
     std::vector<char> pointMark_, faceMark_, cellMark_;
-    std::vector<label> dirtyCells_;
+    std::vector<label> dirtyCells_, dirtyFaces_;
 };
 
 // Opens a journal on geom for the life of the scope.

@@ -18,7 +18,7 @@ struct FaceFigures
 FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label f)
 {
     FaceFigures ff;
-    const Point cf = FittingGeometry::faceCentre(mesh, f);
+    const Point& cf = geom.faceCentre(f);
     const Vector& sf = geom.faceAreas[f];
     const Point& co = geom.cells[mesh.owner[f]].centre;
     if (f < mesh.nInternalFaces())
@@ -35,26 +35,56 @@ FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label
     return ff;
 }
 
-// Worst cosine and worst skewness over the faces of each cell in cells.
-void cellWorst(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
-               const std::vector<label>& cells, std::vector<double>& worstCos,
-               std::vector<double>& worstSkew)
+// Worst cosine and worst skewness over the faces of each cell in cells. Each face is
+// evaluated once (into faceCos and faceSkew, by face), not once per cell.
+struct CellWorst
 {
-    tbb::parallel_for(std::size_t(0), cells.size(),
-                      [&](std::size_t i)
-                      {
-                          const label c = cells[i];
-                          double wc = 1.0, ws = 0.0;
-                          for (label f : addr.cellFaces[c])
+    std::vector<double> faceCos, faceSkew;
+    std::vector<char> faceMark;
+    std::vector<label> faces;
+
+    void operator()(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+                    const std::vector<label>& cells, std::vector<double>& worstCos,
+                    std::vector<double>& worstSkew)
+    {
+        const label nF = mesh.nFaces();
+        faceCos.resize(nF);
+        faceSkew.resize(nF);
+        faceMark.resize(nF, 0);
+        faces.clear();
+        for (label c : cells)
+        {
+            for (label f : addr.cellFaces[c])
+            {
+                if (faceMark[f]) continue;
+                faceMark[f] = 1;
+                faces.push_back(f);
+            }
+        }
+        tbb::parallel_for(std::size_t(0), faces.size(),
+                          [&](std::size_t i)
                           {
+                              const label f = faces[i];
                               const FaceFigures ff = faceFigures(mesh, geom, f);
-                              wc = std::min(wc, ff.cosine);
-                              ws = std::max(ws, ff.skewness);
-                          }
-                          worstCos[c] = wc;
-                          worstSkew[c] = ws;
-                      });
-}
+                              faceCos[f] = ff.cosine;
+                              faceSkew[f] = ff.skewness;
+                          });
+        for (label f : faces) faceMark[f] = 0;
+        tbb::parallel_for(std::size_t(0), cells.size(),
+                          [&](std::size_t i)
+                          {
+                              const label c = cells[i];
+                              double wc = 1.0, ws = 0.0;
+                              for (label f : addr.cellFaces[c])
+                              {
+                                  wc = std::min(wc, faceCos[f]);
+                                  ws = std::max(ws, faceSkew[f]);
+                              }
+                              worstCos[c] = wc;
+                              worstSkew[c] = ws;
+                          });
+    }
+};
 
 bool faceHasPoint(const PolyMesh& mesh, label f, label p)
 {
@@ -74,8 +104,8 @@ struct IdealPlanes
     std::vector<label> faces; // ascending
     CsrList pointSlots;       // per moving point: indices into faces
     std::vector<Vector> normal;
-    std::vector<Point> centre;
     std::vector<double> weight;
+    const FittingGeometry* geom = nullptr; // the face centres, at the last update
 
     IdealPlanes(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<label>& points)
     {
@@ -103,24 +133,23 @@ struct IdealPlanes
                 std::lower_bound(faces.begin(), faces.end(), pointFaces[i]) - faces.begin());
         }
         normal.resize(faces.size());
-        centre.resize(faces.size());
         weight.resize(faces.size());
     }
 
-    void update(const PolyMesh& mesh, const FittingGeometry& geom, double badFaceWeight)
+    void update(const PolyMesh& mesh, const FittingGeometry& g, double badFaceWeight)
     {
+        geom = &g;
         tbb::parallel_for(std::size_t(0), faces.size(),
                           [&](std::size_t i)
                           {
                               const label f = faces[i];
-                              const Vector& sf = geom.faceAreas[f];
+                              const Vector& sf = g.faceAreas[f];
                               Vector n = f < mesh.nInternalFaces()
-                                             ? Vector(geom.cells[mesh.neighbour[f]].centre -
-                                                      geom.cells[mesh.owner[f]].centre)
+                                             ? Vector(g.cells[mesh.neighbour[f]].centre -
+                                                      g.cells[mesh.owner[f]].centre)
                                              : sf;
                               const double mag = n.norm();
                               const double magS = sf.norm();
-                              centre[i] = FittingGeometry::faceCentre(mesh, f);
                               if (mag < VSMALL || magS < VSMALL)
                               {
                                   normal[i] = Vector::Zero();
@@ -142,7 +171,7 @@ struct IdealPlanes
         double wSum = 0.0;
         for (label k : pointSlots[static_cast<label>(i)])
         {
-            sum -= weight[k] * ((x - centre[k]).dot(normal[k])) * normal[k];
+            sum -= weight[k] * ((x - geom->faceCentre(faces[k])).dot(normal[k])) * normal[k];
             wSum += weight[k];
         }
         return wSum > 0 ? Vector(sum / wSum) : Vector(Vector::Zero());
@@ -163,6 +192,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     const double allowedCos = std::cos(options.allowedWorstAngle * pi / 180.0);
 
     std::vector<double> worstCos(nC, 1.0), worstSkew(nC, 0.0);
+    CellWorst cellWorst;
     {
         std::vector<label> all(nC);
         for (label c = 0; c < nC; ++c) all[c] = c;

@@ -57,7 +57,7 @@ FaceFigures faceFigures(const PolyMesh& mesh, const std::vector<Point>& points,
                         const FittingGeometry& geom, label f)
 {
     const bool internal = f < mesh.nInternalFaces();
-    return faceFigures(mesh, points, f, FittingGeometry::faceCentre(mesh, f), geom.faceAreas[f],
+    return faceFigures(mesh, points, f, geom.faceCentre(f), geom.faceAreas[f],
                        geom.cells[mesh.owner[f]],
                        internal ? &geom.cells[mesh.neighbour[f]] : nullptr);
 }
