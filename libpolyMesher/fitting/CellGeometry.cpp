@@ -30,7 +30,7 @@ void faceCentreAndArea(const std::vector<Point>& points, std::span<const label> 
     for (std::size_t i = 0; i < n; ++i)
     {
         const Point& p = points[face[i]];
-        const Point& q = points[face[(i + 1) % n]];
+        const Point& q = points[face[i + 1 == n ? 0 : i + 1]];
         const Vector ni = (q - p).cross(avg - p);
         const double a = ni.norm();
         sumN += ni;
@@ -112,11 +112,14 @@ CellFigures shapeFromFaces(const PolyMesh& mesh, std::span<const label> faces, l
         const Point& cf = centre(i);
         const Vector dc = s.centre - cf;
         const std::size_t n = fv.size();
+        // Each edge's second end is the next edge's first: one difference per vertex.
+        const Vector first = points[fv[0]] - cf;
+        Vector a = first;
         for (std::size_t k = 0; k < n; ++k)
         {
-            const Vector a = points[fv[k]] - cf;
-            const Vector b = points[fv[k + 1 == n ? 0 : k + 1]] - cf;
+            const Vector b = k + 1 == n ? first : Vector(points[fv[k + 1]] - cf);
             const double v = sign * a.cross(b).dot(dc) / 6.0;
+            a = b;
             minV = std::min(minV, v);
             sumAbs += std::abs(v);
             ++nTets;
