@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "TestMeshes.hpp"
 #include "fitting/CellGeometry.hpp"
 #include "fitting/NearestSurface.hpp"
@@ -39,6 +41,42 @@ TEST(CellGeometry, InvertedTetsCounted)
     EXPECT_GT(st.nInvertedTets, 0);
     EXPECT_GT(st.nBadCells, 0);
     EXPECT_LT(st.minTetQuality, 0.0);
+}
+
+// The geometry kept up to date point move by point move is bit for bit a fresh build, on
+// both update paths (a few points moved: by their cells; many: a pass over every face).
+TEST(CellGeometry, UpdateEqualsRebuildBitForBit)
+{
+    PolyMesh m = test::hexBlock(6, 0.0, 1.0);
+    MeshAddressing addr(m);
+    FittingGeometry geom(m, addr);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+    std::vector<label> interior;
+    for (label p = 0; p < m.nPoints(); ++p)
+        if (!addr.isBoundaryPoint[p]) interior.push_back(p);
+    for (std::size_t nMoved : {std::size_t(3), interior.size()})
+    {
+        std::vector<label> moved(interior.begin(), interior.begin() + nMoved);
+        for (label p : moved) m.points[p] += Vector(jitter(rng), jitter(rng), jitter(rng));
+        geom.update(m, addr, moved);
+        const FittingGeometry fresh(m, addr);
+        for (label f = 0; f < m.nFaces(); ++f)
+        {
+            EXPECT_EQ(geom.faceCentres[f], fresh.faceCentres[f]) << "face " << f;
+            EXPECT_EQ(geom.faceAreas[f], fresh.faceAreas[f]) << "face " << f;
+        }
+        for (label c = 0; c < m.nCells(); ++c)
+        {
+            EXPECT_EQ(geom.cells[c].centre, fresh.cells[c].centre) << "cell " << c;
+            EXPECT_EQ(geom.cells[c].volume, fresh.cells[c].volume) << "cell " << c;
+            EXPECT_EQ(geom.cells[c].tetQuality, fresh.cells[c].tetQuality) << "cell " << c;
+            // And the same as the cell made on its own from the points.
+            const CellFigures own = cellShape(m, addr, m.points, c);
+            EXPECT_EQ(geom.cells[c].centre, own.centre) << "cell " << c;
+            EXPECT_EQ(geom.cells[c].minTetVolume, own.minTetVolume) << "cell " << c;
+        }
+    }
 }
 
 TEST(SafeMove, BacksOffInvertingMove)
