@@ -69,6 +69,33 @@ double skewnessOf(const PolyMesh& m, label f, const Point& fc, const Vector& are
     return neiCentre ? faceSkewness(m, f, fc, area, ownCentre, *neiCentre)
                      : boundaryFaceSkewness(m, f, fc, area, ownCentre);
 }
+// Cosine of the non-orthogonality of a face with area vector a and centre line d.
+double cosineOf(const Vector& a, const Vector& d)
+{
+    return a.dot(d) / (a.norm() * d.norm() + VSMALL);
+}
+
+// Cosine of the non-orthogonality and skewness of every internal face, by checkMesh's
+// definitions.
+void internalFaceFigures(const PolyMesh& m, const CellFaceAddressing& cells,
+                         std::vector<double>& cosine, std::vector<double>& skewness)
+{
+    std::vector<Point> fc, cc;
+    std::vector<Vector> fa;
+    std::vector<scalar> cv;
+    computeFaceGeometry(m, fc, fa);
+    computeCellGeometry(m, cells, fc, fa, cc, cv);
+    const label nI = m.nInternalFaces();
+    cosine.resize(nI);
+    skewness.resize(nI);
+    tbb::parallel_for(label(0), nI,
+                      [&](label f)
+                      {
+                          const Point &co = cc[m.owner[f]], &cn = cc[m.neighbour[f]];
+                          cosine[f] = cosineOf(fa[f], cn - co);
+                          skewness[f] = faceSkewness(m, f, fc[f], fa[f], co, cn);
+                      });
+}
 } // namespace
 
 bool BoundaryLayerSettings::any() const
@@ -170,18 +197,28 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                           Point c;
                           faceCentreAndArea(mesh, nI + b, c, boundaryArea[b]);
                       });
+    // The input's internal faces: a face behind the layer may end up beyond the bound only
+    // as far as it was beyond it already.
+    constexpr double maxSkewness = 3.5; // checkMesh fails above 4
+    const double limitAngle =
+        std::min(settings.maxNonOrthogonality, settings.targetNonOrthogonality);
+    const double cosLimit = std::cos(limitAngle * pi / 180.0);
+    std::vector<double> cosBefore, skewBefore;
+    internalFaceFigures(mesh, makeCellFaceAddressing(mesh), cosBefore, skewBefore);
     int attemptsMade = 0;
-    // Each rebuild drops the faces around the prisms that failed; on curved walls the
-    // holes grow over many rebuilds before they close (sBend: 79), so the cap is loose.
+    // Each rebuild drops the faces of the prisms that failed; on curved walls the holes
+    // grew over many rebuilds before they closed (sBend: 79), so the cap is loose.
     constexpr int maxRebuilds = 100;
+    constexpr int nRebuildsOneByOne = 8;
     for (int attempt = 0;; ++attempt)
     {
         attemptsMade = attempt;
         stats.nBorderPoints = 0;
-        // Point normals (area-weighted) of the layered and of the other boundary faces,
-        // the local face size, and the settings' patch at each layered point.
+        // Point normals (area-weighted; by angle, below) of the layered and of the other boundary
+        // faces, the local face size, and the settings' patch at each layered point.
         std::vector<Vector> layerNormal(nP, Vector::Zero()), otherNormal(nP, Vector::Zero());
-        std::vector<double> sizeSum(nP, 0.0);
+        std::vector<double> sizeSum(nP, 0.0), areaSum(nP, 0.0);
+        std::vector<Vector> angleNormal(nP, Vector::Zero());
         std::vector<label> nLayeredFacesAt(nP, 0), settingsPatch(nP, -1);
         std::vector<label> layeredFaces; // boundary index b
         for (label b = 0; b < nB; ++b)
@@ -189,10 +226,19 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             const Vector& a = boundaryArea[b];
             const bool lay = layered(b);
             if (lay) layeredFaces.push_back(b);
-            for (label v : mesh.face(nI + b))
+            auto fv = mesh.face(nI + b);
+            const label n = static_cast<label>(fv.size());
+            for (label j = 0; j < n; ++j)
             {
+                const label v = fv[j];
                 if (lay)
                 {
+                    const Vector e0 = mesh.points[fv[(j + n - 1) % n]] - mesh.points[v];
+                    const Vector e1 = mesh.points[fv[(j + 1) % n]] - mesh.points[v];
+                    const double angle = std::atan2(e0.cross(e1).norm(), e0.dot(e1));
+                    const double mag = a.norm();
+                    if (mag > VSMALL) angleNormal[v] += (angle / mag) * a;
+                    areaSum[v] += mag;
                     layerNormal[v] += a;
                     sizeSum[v] += std::sqrt(a.norm());
                     ++nLayeredFacesAt[v];
@@ -203,6 +249,21 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 {
                     otherNormal[v] += a;
                 }
+            }
+        }
+        // Where the layered faces at a point turn (a feature edge or corner: the area-
+        // weighted normal shorter than 0.9 of the areas' sum, faces some 50 degrees apart
+        // or more), the normal weighted by the faces' angles at the point: the bisector at
+        // an edge, whatever the faces' sizes. By area, a large face would tilt the stacks
+        // of the small faces on the other side nearly flat (a box of 1:4 cells: 65 degrees
+        // between the layers). Elsewhere by area, which keeps the stacks of the large faces
+        // straightest (a lower average non-orthogonality on the shared cases).
+        for (label v = 0; v < nP; ++v)
+        {
+            if (areaSum[v] > 0.0 && layerNormal[v].norm() < 0.9 * areaSum[v] &&
+                angleNormal[v].norm() > VSMALL)
+            {
+                layerNormal[v] = angleNormal[v].normalized() * layerNormal[v].norm();
             }
         }
         const label nLF = static_cast<label>(layeredFaces.size());
@@ -287,7 +348,9 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
 
         if (anyNoDirection)
         {
-            nDropped += unlayerFacesAt(noDirection);
+            const label n = unlayerFacesAt(noDirection);
+            nDropped += n;
+            stats.nDroppedNoDirection += n;
             if (attempt >= maxRebuilds || nDropped > firstLayered / 3)
             {
                 return giveUp(std::to_string(nDropped) + " of " + std::to_string(firstLayered) +
@@ -499,10 +562,28 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 });
         };
         const CellFaceAddressing cells = makeCellFaceAddressing(out);
+        // The input face each internal face of out was (-1 for the prisms' faces), and the
+        // cells behind the layer whose shape the moved points change.
+        std::vector<label> inputFace(out.nInternalFaces());
+        for (label j = 0; j < out.nInternalFaces(); ++j)
+        {
+            const label seq = faces[order[j]].seq;
+            inputFace[j] = seq < nI ? seq : -1;
+        }
+        std::vector<char> touched(nC, 0);
+        tbb::parallel_for(label(0), nC,
+                          [&](label c)
+                          {
+                              for (const label* fp = cells.begin(c); fp != cells.end(c); ++fp)
+                              {
+                                  for (label v : out.face(*fp))
+                                  {
+                                      if (v < nP && rank[v] >= 0) touched[c] = 1;
+                                  }
+                              }
+                          });
         std::vector<char> badCell;
         bool rebuild = false;
-        constexpr double maxSkewness = 3.5; // checkMesh fails above 4
-        const double cosMaxNonOrth = std::cos(settings.maxNonOrthogonality * pi / 180.0);
         for (int round = 0;; ++round)
         {
             placePoints();
@@ -515,7 +596,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             // A cell is bad if checkMesh would call it so: a face pyramid (face centre and
             // area against the cell centre) not positive, or a volume not positive.
             const label nF = out.nFaces();
-            std::vector<char> badOwn(nF, 0), badNei(nF, 0);
+            std::vector<char> badOwn(nF, 0), badNei(nF, 0), badSide(nF, 0);
             tbb::parallel_for(
                 tbb::blocked_range<label>(0, nF, 4096),
                 [&](const tbb::blocked_range<label>& r)
@@ -530,27 +611,24 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                         const bool internal = f < out.nInternalFaces();
                         const label own = out.owner[f];
                         const label nei = internal ? out.neighbour[f] : -1;
-                        if (own < nC && nei < nC)
+                        if (own < nC && nei < nC && (touched[own] || (internal && touched[nei])))
                         {
-                            // Behind the layer: a face the moved points made too
-                            // non-orthogonal or too skewed thins the layer there.
-                            bool moved = false;
-                            for (label v : out.face(f)) moved = moved || (v < nP && rank[v] >= 0);
-                            if (moved)
+                            // Behind the layer: a face whose cells the moved points made
+                            // too non-orthogonal or too skewed (beyond the bound and beyond
+                            // what it was) thins the layer there.
+                            const label g = internal ? inputFace[f] : -1;
+                            const double skew = skewnessOf(out, f, fc, a, cellCentres[own],
+                                                           internal ? &cellCentres[nei] : nullptr);
+                            bool bad = skew > std::max(maxSkewness, g >= 0 ? skewBefore[g] : 0.0);
+                            if (internal)
                             {
-                                bool bad = skewnessOf(out, f, fc, a, cellCentres[own],
-                                                      internal ? &cellCentres[nei] : nullptr) >
-                                           maxSkewness;
-                                if (internal)
-                                {
-                                    const Vector dc = cellCentres[nei] - cellCentres[own];
-                                    bad = bad || a.dot(dc) < cosMaxNonOrth * a.norm() * dc.norm();
-                                }
-                                if (bad)
-                                {
-                                    badOwn[f] = 1;
-                                    if (internal) badNei[f] = 1;
-                                }
+                                const double c = cosineOf(a, cellCentres[nei] - cellCentres[own]);
+                                bad = bad || c < std::min(cosLimit, cosBefore[g]) - 1e-12;
+                            }
+                            if (bad)
+                            {
+                                badOwn[f] = 1;
+                                if (internal) badNei[f] = 1;
                             }
                         }
                         if (own >= nC || nei >= nC)
@@ -560,11 +638,17 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                             const double skew = skewnessOf(out, f, fc, a, cellCentres[own],
                                                            internal ? &cellCentres[nei] : nullptr);
                             bool bad = skew > maxSkewness;
-                            if (internal)
+                            if (internal && !bad)
                             {
-                                // and its non-orthogonality
-                                const Vector dc = cellCentres[nei] - cellCentres[own];
-                                bad = bad || a.dot(dc) < cosMaxNonOrth * a.norm() * dc.norm();
+                                // and its non-orthogonality; a side face between two stacks
+                                // that fails only this needs one of them gone, not both.
+                                const double c = cosineOf(a, cellCentres[nei] - cellCentres[own]);
+                                const bool side =
+                                    own >= nC && nei >= nC && (own - nC) / nL != (nei - nC) / nL;
+                                if (c < cosLimit && side)
+                                    badSide[f] = 1;
+                                else
+                                    bad = c < cosLimit;
                             }
                             if (bad)
                             {
@@ -585,6 +669,28 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 if (badOwn[f]) badCell[out.owner[f]] = 1;
                 if (badNei[f]) badCell[out.neighbour[f]] = 1;
             }
+            {
+                // Of two stacks whose side face is too non-orthogonal (the surface mesh's
+                // own skew across that edge, mostly), the one on the smaller face goes,
+                // unless one of them goes already; the side face then is a boundary face.
+                std::vector<char> stackBad(nLF, 0);
+                for (label c = nC; c < out.nCells(); ++c)
+                {
+                    if (badCell[c]) stackBad[(c - nC) / nL] = 1;
+                }
+                for (label f = 0; f < out.nInternalFaces(); ++f)
+                {
+                    if (!badSide[f]) continue;
+                    const label cA = out.owner[f], cB = out.neighbour[f];
+                    const label sA = (cA - nC) / nL, sB = (cB - nC) / nL;
+                    if (stackBad[sA] || stackBad[sB]) continue;
+                    const double aA = boundaryArea[layeredFaces[sA]].squaredNorm();
+                    const double aB = boundaryArea[layeredFaces[sB]].squaredNorm();
+                    const bool dropA = aA < aB || (aA == aB && sA < sB);
+                    stackBad[dropA ? sA : sB] = 1;
+                    badCell[dropA ? cA : cB] = 1;
+                }
+            }
             label nBad = 0, nBadPrisms = 0;
             for (label c = 0; c < out.nCells(); ++c)
             {
@@ -595,16 +701,37 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             ++stats.shrinkRounds;
             if (nBadPrisms > 0)
             {
-                // Drop the faces of the bad prisms, and the layered faces around them
-                // (so the hole converges in few rebuilds), from the layer; rebuilt below,
-                // after the thinning for the bad cells behind the layer.
-                std::vector<char> dropAt(nP, 0);
-                for (label c = nC; c < out.nCells(); ++c)
+                // Drop the faces of the bad prisms from the layer; rebuilt below, after the
+                // thinning for the bad cells behind the layer. Only those faces: a bad prism
+                // is mostly one face that the surface mesh or the cell behind makes bad, and
+                // its neighbours are fine (taking them too cost a tenth of the layer). If
+                // the hole still grows after a few rebuilds, the faces around the bad prisms
+                // go too, so that it closes in few more.
+                label n = 0;
+                if (attempt < nRebuildsOneByOne)
                 {
-                    if (!badCell[c]) continue;
-                    for (label v : mesh.face(nI + layeredFaces[(c - nC) / nL])) dropAt[v] = 1;
+                    for (label c = nC; c < out.nCells(); ++c)
+                    {
+                        const label b = layeredFaces[(c - nC) / nL];
+                        if (badCell[c] && faceLayered[b])
+                        {
+                            faceLayered[b] = 0;
+                            ++n;
+                        }
+                    }
                 }
-                nDropped += unlayerFacesAt(dropAt);
+                else
+                {
+                    std::vector<char> dropAt(nP, 0);
+                    for (label c = nC; c < out.nCells(); ++c)
+                    {
+                        if (!badCell[c]) continue;
+                        for (label v : mesh.face(nI + layeredFaces[(c - nC) / nL])) dropAt[v] = 1;
+                    }
+                    n = unlayerFacesAt(dropAt);
+                }
+                nDropped += n;
+                stats.nDroppedBadPrisms += n;
                 rebuild = true;
             }
             if (round >= settings.maxShrinkRounds)
@@ -641,7 +768,12 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                 endsLayer[v] = 1;
                 dropAny = true;
             }
-            if (dropAny) nDropped += unlayerFacesAt(endsLayer);
+            if (dropAny)
+            {
+                const label n = unlayerFacesAt(endsLayer);
+                nDropped += n;
+                stats.nDroppedThin += n;
+            }
             if (dropAny) rebuild = true;
             if (rebuild) break;
         }
@@ -666,18 +798,63 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
     {
         // The cells behind the layer were squeezed towards the inside: lower their
         // non-orthogonality with the prisms held as they are.
-        const MeshAddressing addr(out);
-        FittingGeometry geom(out, addr);
-        std::vector<char> fixed(out.nPoints(), 0);
-        for (label c = nC; c < out.nCells(); ++c)
+        const CellFaceAddressing cells = makeCellFaceAddressing(out);
+        std::vector<double> cosPre, skewPre;
+        internalFaceFigures(out, cells, cosPre, skewPre);
+        const std::vector<Point> pre = out.points;
         {
-            for (label f : addr.cellFaces[c])
+            const MeshAddressing addr(out);
+            FittingGeometry geom(out, addr);
+            std::vector<char> fixed(out.nPoints(), 0);
+            for (label c = nC; c < out.nCells(); ++c)
             {
-                for (label v : out.face(f)) fixed[v] = 1;
+                for (label f : addr.cellFaces[c])
+                {
+                    for (label v : out.face(f)) fixed[v] = 1;
+                }
             }
+            const OrthogonaliserResult r = orthogonalise(out, addr, fixed, {}, nullptr, geom);
+            stats.nOrthogonalisedMoves = r.nMoved;
         }
-        const OrthogonaliserResult r = orthogonalise(out, addr, fixed, {}, nullptr, geom);
-        stats.nOrthogonalisedMoves = r.nMoved;
+        // The orthogonaliser guards the worst face around each point, so a face that was not
+        // the worst may still come out beyond the bound: the moved points of its cells go
+        // back, until no face is beyond the bound and worse than before.
+        std::vector<double> cosNow, skewNow;
+        std::vector<char> restore(out.nPoints(), 0);
+        for (int round = 0;; ++round)
+        {
+            internalFaceFigures(out, cells, cosNow, skewNow);
+            std::fill(restore.begin(), restore.end(), 0);
+            label nBad = 0;
+            for (label f = 0; f < out.nInternalFaces(); ++f)
+            {
+                const bool bad = (cosNow[f] < std::min(cosLimit, cosPre[f]) - 1e-12) ||
+                                 (skewNow[f] > std::max(maxSkewness, skewPre[f]) + 1e-12);
+                if (!bad) continue;
+                ++nBad;
+                for (label c : {out.owner[f], out.neighbour[f]})
+                {
+                    for (const label* fp = cells.begin(c); fp != cells.end(c); ++fp)
+                    {
+                        for (label v : out.face(*fp)) restore[v] = 1;
+                    }
+                }
+            }
+            if (nBad == 0) break;
+            label nBack = 0;
+            for (label v = 0; v < out.nPoints(); ++v)
+            {
+                // After a few rounds, every moved point goes back (the input to the
+                // orthogonaliser passed these checks).
+                if ((restore[v] || round >= 8) && out.points[v] != pre[v])
+                {
+                    out.points[v] = pre[v];
+                    ++nBack;
+                }
+            }
+            stats.nOrthogonalisedUndone += nBack;
+            if (nBack == 0) break;
+        }
     }
     stats.seconds = timer.seconds();
     if (statsOut) *statsOut = stats;
@@ -693,11 +870,14 @@ void printBoundaryLayerStats(const BoundaryLayerStats& s, std::ostream& os)
     }
     os << "    " << s.nLayers << " layers on " << s.nLayeredFaces
        << " boundary faces: " << s.nPrismCells << " prism cells; " << s.nDroppedFaces
-       << " faces left without layers (invalid prisms); " << s.nBorderPoints
+       << " faces left without layers (" << s.nDroppedNoDirection << " no inward direction, "
+       << s.nDroppedBadPrisms << " with bad prisms, " << s.nDroppedThin
+       << " where the cells behind needed a thinner stack); " << s.nBorderPoints
        << " points where the layer ends\n";
     os << "    stack thickness " << s.minThickness << " .. " << s.maxThickness << ", "
        << s.nShrunkPoints << " points thinned to keep cells valid; " << s.shrinkRounds
        << " checks failed, " << s.attempts << " rebuilds; " << s.nOrthogonalisedMoves
-       << " point moves behind the layer for orthogonality; " << s.seconds << " s\n";
+       << " point moves behind the layer for orthogonality (" << s.nOrthogonalisedUndone
+       << " put back); " << s.seconds << " s\n";
 }
 } // namespace pm

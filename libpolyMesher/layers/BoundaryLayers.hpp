@@ -3,16 +3,20 @@
 // extruded inwards into a stack of nLayers prisms: its points stay on the surface as
 // new points, the original points move inwards along the point normal by the layer
 // thickness, so the cells behind keep their topology and the prisms fill the gap.
-// Layer thicknesses grow geometrically from the wall by thicknessRatio; the first layer
-// is at most maxFirstLayerThickness. Where a layered patch meets one without layers, the
-// border points slide in the plane of the unlayered patch, whose faces then take the
-// prisms' side faces. A face whose prisms come out invalid (a face folded over a sharp
-// edge) is left without layers and the layer ends around it the same way; where the
-// move would invert a cell behind the layer, the thickness there is halved, a few times
-// at most. If that is not enough the layers are not inserted and the result says why. Every layered
-// patch gets the same number of layers (the largest asked for), because stacks of different heights
-// would need hanging points. Last, the cells behind the layer are orthogonalised (the
-// fitting's Orthogonaliser, prism points fixed).
+// The point normal is area-weighted, or angle-weighted where the faces turn (edges,
+// corners). Layer thicknesses grow geometrically from the wall by thicknessRatio; the
+// first layer is at most maxFirstLayerThickness. Where a layered patch meets one without
+// layers, the border points slide in the plane of the unlayered patch, whose faces then
+// take the prisms' side faces. A face whose prisms come out invalid (a face folded over a
+// sharp edge, a side face the surface mesh makes too non-orthogonal) is left without
+// layers and the layer ends there the same way; where the move would invert a cell behind
+// the layer, or make one of its faces too skewed or non-orthogonal, the thickness there is
+// halved, a few times at most, then the layer ends there too. If that is not enough the
+// layers are not inserted and the result says why. Every layered patch gets the same
+// number of layers (the largest asked for), because stacks of different heights would
+// need hanging points. Last, the cells behind the layer are orthogonalised (the fitting's
+// Orthogonaliser, prism points fixed); a face that comes out of it beyond the bound and
+// worse than before has the moved points of its cells put back.
 #pragma once
 
 #include <ostream>
@@ -40,6 +44,13 @@ struct BoundaryLayerSettings
     int maxShrinkRounds = 8;
     // Prisms, and the faces behind the layer, may not exceed this (meshQualitySettings).
     double maxNonOrthogonality = 65.0;
+    // The layers' own bound, when below the user's: the prisms' faces, and the faces the
+    // layer changes behind it, may not exceed it (a face that was beyond it before gets no
+    // worse), so the layers do not raise the maximum above this or the fitted mesh's own,
+    // whichever is larger. 50, not the mesh's 60 to 65: checkMesh's average is the angle
+    // of the mean cosine, in which one face at 55 degrees weighs as much as 60 faces at 7;
+    // on the shared cases 50 gave lower averages than 60 at about the same coverage.
+    double targetNonOrthogonality = 50.0;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
 
@@ -59,14 +70,18 @@ struct BoundaryLayerStats
     label nLayers = 0;
     label nLayeredFaces = 0;
     label nPrismCells = 0;
-    label nBorderPoints = 0;   // on both a layered and an unlayered patch
-    label nShrunkPoints = 0;   // points whose thickness had to be reduced
-    label nDroppedFaces = 0;   // faces left without layers (their prisms were invalid)
-    double minThickness = 0.0; // of the stack, over the layered points
+    label nBorderPoints = 0;       // on both a layered and an unlayered patch
+    label nShrunkPoints = 0;       // points whose thickness had to be reduced
+    label nDroppedFaces = 0;       // faces left without layers (their prisms were invalid)
+    label nDroppedNoDirection = 0; // of them: no clear inward direction at a point
+    label nDroppedBadPrisms = 0;   // a prism next to them failed a check
+    label nDroppedThin = 0;        // a cell behind them failed even with a quarter stack
+    double minThickness = 0.0;     // of the stack, over the layered points
     double maxThickness = 0.0;
-    int shrinkRounds = 0;           // geometry checks that failed (thinning or dropping followed)
-    int attempts = 0;               // topology rebuilds after dropping faces
-    label nOrthogonalisedMoves = 0; // point moves behind the layer (Orthogonaliser)
+    int shrinkRounds = 0;            // geometry checks that failed (thinning or dropping followed)
+    int attempts = 0;                // topology rebuilds after dropping faces
+    label nOrthogonalisedMoves = 0;  // point moves behind the layer (Orthogonaliser)
+    label nOrthogonalisedUndone = 0; // points put back: a face got worse beyond the bound
     double seconds = 0.0;
 };
 

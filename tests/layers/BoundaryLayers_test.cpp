@@ -1,6 +1,9 @@
 // Prism layers on hand-made meshes: cell and face counts known on paper, thicknesses
 // that follow the ratio, border points that slide in the unlayered patch, every check
 // of checkMesh passing, the dictionary's errors, and 1 vs 2 threads.
+#include <cmath>
+#include <cstdint>
+
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
@@ -28,6 +31,18 @@ BoundaryLayerSettings layersOn(const PolyMesh& m, label nLayers, double ratio = 
         s.patches[p].thicknessRatio = ratio;
     }
     return s;
+}
+
+// A fixed pseudo-random number in [-1, 1) for point i, coordinate c (splitmix64), the
+// same on every platform.
+double wobble(std::uint64_t i, int c)
+{
+    std::uint64_t x =
+        i * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(c) * 0xBF58476D1CE4E5B9ull;
+    x ^= x >> 31;
+    x *= 0x94D049BB133111EBull;
+    x ^= x >> 29;
+    return static_cast<double>(x >> 11) / 9007199254740992.0 * 2.0 - 1.0;
 }
 
 void expectMeshOK(const PolyMesh& m)
@@ -128,6 +143,54 @@ TEST(BoundaryLayers, UnlayeredPatchesTakeTheSideFaces)
     {
         for (label v : m.face(f)) EXPECT_NEAR(m.points[v].x(), 0.0, 1e-12);
     }
+}
+
+// Cells four times as tall as wide along the sides: at the box edges the area-weighted
+// normal leaned the bottom's stacks nearly flat (65 degrees between layers); the
+// angle-weighted one there keeps every stack, and every face within the bound.
+TEST(BoundaryLayers, FlatCellsKeepEveryStackAtTheBoxEdges)
+{
+    const PolyMesh box = makeBoxMesh(8, 8, 2);
+    BoundaryLayerStats stats;
+    const PolyMesh m = insertBoundaryLayers(box, layersOn(box, 3, 1.2), &stats);
+    ASSERT_TRUE(stats.inserted) << stats.reason;
+    EXPECT_EQ(stats.nDroppedFaces, 0);
+    EXPECT_EQ(stats.nLayeredFaces, box.nBoundaryFaces());
+    const CheckMeshResults r = checkMeshQuality(m);
+    EXPECT_LE(r.maxNonOrth, BoundaryLayerSettings().targetNonOrthogonality);
+    expectMeshOK(m);
+}
+
+// A box whose points (wall points within their wall) are shaken by 0.4 of the cell size:
+// skewed wall faces as the fitting leaves them. The layers may not raise the maximum
+// non-orthogonality beyond 50 degrees or the input's own, and they end at a few faces
+// only (one stack of two across a skewed edge, not a hole around it): before, 57 degrees
+// with 24 of 384 faces left without layers.
+TEST(BoundaryLayers, ShakenBoxLayersDoNotRaiseTheMaximumNonOrthogonality)
+{
+    PolyMesh box = makeBoxMesh(8, 8, 8);
+    for (std::size_t i = 0; i < box.points.size(); ++i)
+    {
+        Point& p = box.points[i];
+        for (int c = 0; c < 3; ++c)
+        {
+            const bool onWall = std::abs(p[c]) < 1e-12 || std::abs(p[c] - 1.0) < 1e-12;
+            if (!onWall) p[c] += 0.4 / 8.0 * wobble(i, c);
+        }
+    }
+    const CheckMeshResults before = checkMeshQuality(box);
+    ASSERT_TRUE(before.meshOK());
+    ASSERT_GT(before.maxNonOrth, 40.0); // the shaking did skew it
+    BoundaryLayerStats stats;
+    const PolyMesh m = insertBoundaryLayers(box, layersOn(box, 3, 1.2), &stats);
+    ASSERT_TRUE(stats.inserted) << stats.reason;
+    const CheckMeshResults after = checkMeshQuality(m);
+    const double bound =
+        std::max(BoundaryLayerSettings().targetNonOrthogonality, before.maxNonOrth);
+    EXPECT_LE(after.maxNonOrth, bound + 1e-9);
+    EXPECT_LT(after.maxSkewness, 4.0);
+    EXPECT_LE(stats.nDroppedFaces, box.nBoundaryFaces() / 20) << stats.nDroppedFaces;
+    expectMeshOK(m);
 }
 
 TEST(BoundaryLayers, NoLayersAskedLeavesTheMesh)
