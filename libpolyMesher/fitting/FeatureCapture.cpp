@@ -304,6 +304,7 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     so.qualityGuardAngle = 90.0;
     so.safe = options.safe;
     so.nBandLayers = options.nBandLayers;
+    so.minMove = options.bandMinMove;
     auto step = [&](const std::vector<label>& active, double frac, int nLayers)
     {
         // Where the moved points were when the step started (the guard's reference).

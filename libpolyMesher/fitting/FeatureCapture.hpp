@@ -35,9 +35,14 @@ struct FeatureCaptureOptions
     double maxSnapDistance = 3.0; // corner to mesh point, times the local cell size
     int nSteps = 3;               // partial moves onto the features, each followed by smoothing
     int nBandLayers = 8;          // layers of cells around the captured points that are smoothed
-    int nRelaxRings = 3;          // boundary rings around the chains spread out after each step
-    int nRelaxIterations = 2;     // of that boundary Laplacian per step
-    int nRetries = 3;             // for held-back points, each with a wider neighbourhood moving
+    // The band is smoothed to make room for the points that moved: interior points whose
+    // smoothing step is shorter than this fraction of their cell size stay, so the part of
+    // the band the step did not disturb is not relaxed again at every step (60 % of the
+    // stage's work on a pipe elbow, with the same quality).
+    double bandMinMove = 0.01;
+    int nRelaxRings = 3;      // boundary rings around the chains spread out after each step
+    int nRelaxIterations = 2; // of that boundary Laplacian per step
+    int nRetries = 3;         // for held-back points, each with a wider neighbourhood moving
     SafeMoveOptions safe;
     // After each step, faces worse than this (and than before the step) move back.
     // Non-orthogonality 5 degrees inside the fitting's last guard (65), so later stages
