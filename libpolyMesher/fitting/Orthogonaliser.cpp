@@ -221,6 +221,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<PointState> state(active.size());
     std::vector<Point> trial, moverBefore;
     std::vector<label> movers, undone, undonePoints, changedCells;
+    std::vector<std::pair<std::size_t, Point>> boundaryAsked; // by index into movers
     std::vector<char> cellMark(nC, 0);
     auto pointWorst = [&](label p, double& wc, double& ws)
     {
@@ -299,9 +300,37 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         }
         if (movers.empty()) break;
         cellsAround(undonePoints, changedCells);
+        boundaryAsked.clear();
+        if (slide)
+        {
+            for (std::size_t k = 0; k < movers.size(); ++k)
+            {
+                const label i = movers[k];
+                if (addr.isBoundaryPoint[active[i]]) boundaryAsked.emplace_back(k, trial[i]);
+            }
+        }
         // SafeMove keeps the movers' positions before the move (its moved points are the
         // movers' points, in the same order).
         moveSafely(mesh, addr, active, trial, options.safe, geom, nullptr, &moverBefore);
+        // A sliding point SafeMove took only part of the way lies on the chord to its
+        // place, off a curved surface or across an edge: back where it was, unless the
+        // part brought it nearer the surface.
+        if (!boundaryAsked.empty())
+        {
+            bool any = false;
+            for (const auto& [k, asked] : boundaryAsked)
+            {
+                const label i = movers[k];
+                const label p = active[i];
+                if (mesh.points[p] == asked || mesh.points[p] == moverBefore[k]) continue;
+                if (surface->nearest(mesh.points[p]).distanceSqr <=
+                    surface->nearest(moverBefore[k]).distanceSqr)
+                    continue;
+                trial[i] = moverBefore[k];
+                any = true;
+            }
+            if (any) moveSafely(mesh, addr, active, trial, options.safe, geom);
+        }
 
         // Undo, until none is left, the moves that made the worst face around a point
         // worse than allowed; undoing one can change its neighbours' verdict, so the

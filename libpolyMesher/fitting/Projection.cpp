@@ -219,7 +219,10 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
         // Not held while the smoother makes its own trial positions.
         std::vector<Point>().swap(trial);
         lap(tMoves);
-        if (so.nIterations > 0) smoothMesh(mesh, addr, fixed, so, nullptr, geom);
+        // so.smoothBoundary is set in the extra steps only; the boundary points then slide
+        // on the surface.
+        if (so.nIterations > 0)
+            smoothMesh(mesh, addr, fixed, so, so.smoothBoundary ? &surface : nullptr, geom);
         lap(tSmooth);
         if (options.guardEachStep) guardQuality(mesh, addr, stepStart, options.stepGuard, geom);
         lap(tGuard);
@@ -234,6 +237,9 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                 for (label p : r.offSurfacePoints) moves[p] = 1;
                 so.bandSeeds = r.offSurfacePoints;
                 so.nBandLayers = options.extraStepBandLayers;
+                // Not in the last step: a boundary point the smoothing took only part of
+                // the way would lie on a chord, off the surface, with no step left.
+                so.smoothBoundary = options.smoothBoundaryInExtraSteps && step + 2 < nTotal;
                 restricted = true;
             }
         }
@@ -243,6 +249,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     {
         so.nBandLayers = options.nBandLayers;
         so.bandSeeds.clear();
+        so.smoothBoundary = false;
         so.nIterations = options.finalRelaxSteps * options.interiorIterationsPerStep;
         clock.reset();
         if (options.guardEachStep) stepStart = mesh.points;

@@ -6,7 +6,8 @@
 // leave the quality bound are blended back (QualityGuard), and both retry in the next step.
 // Each step's boundary displacement is carried, fading, into the first interior layers.
 // The retries (extra steps) move only the points still off the surface and smooth only
-// the cells around them; a last whole-mesh relaxation follows them.
+// the cells around them, boundary points of those cells included (they slide on the
+// surface); a last whole-mesh relaxation follows them.
 #pragma once
 
 #include <vector>
@@ -26,6 +27,12 @@ struct ProjectionOptions
     int nSteps = 4;
     int extraSteps = 6;          // further attempts for points that were held back
     int extraStepBandLayers = 4; // cells around held-back points smoothed in the extra steps
+    // In the extra steps the boundary points of that band are smoothed too (Laplacian on
+    // the boundary edges, back onto the surface): a point held back is mostly one whose
+    // boundary faces the nearest-point moves squeezed (tiny or sheared faces, points
+    // bunched into a crease), and the faces must spread out on the surface before it can
+    // stay there within the quality bound.
+    bool smoothBoundaryInExtraSteps = true;
     // Whole-mesh interior smoothing at the end, as many iterations as in this many steps,
     // so the interior relaxes after the boundary came to rest.
     int finalRelaxSteps = 2;

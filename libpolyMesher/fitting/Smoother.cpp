@@ -114,6 +114,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     // before the move are those SafeMove keeps of the points that moved.
     std::vector<Point> trial, before, undoTo;
     std::vector<label> movedPoints, undoPoints;
+    std::vector<std::pair<std::size_t, Point>> boundaryAsked;
     std::vector<char> undo;
     // Points whose move the quality guard undid: their next proposal would mostly be
     // undone again, so they wait for the next call.
@@ -206,9 +207,43 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               if (s2 * s2 * s2 < m3h3 * m3h3) return;
                               trial[i] = mesh.points[p] + step;
                           });
+        // The places on the surface asked for the boundary points (by index into active).
+        boundaryAsked.clear();
+        if (doBoundary)
+        {
+            for (std::size_t i = 0; i < nActive; ++i)
+            {
+                const label p = active[i];
+                if (addr.isBoundaryPoint[p] && trial[i] != mesh.points[p])
+                    boundaryAsked.emplace_back(i, trial[i]);
+            }
+        }
         SafeMoveResult mv =
             moveSafely(mesh, addr, active, trial, options.safe, geom, &movedPoints, &before);
         res.nRejected += mv.nReverted;
+        // A boundary point SafeMove took only part of the way lies on the chord to its
+        // place, off a curved surface or across an edge: back where it was, unless the
+        // part brought it nearer the surface (it came from off it).
+        if (!boundaryAsked.empty())
+        {
+            undoPoints.clear();
+            undoTo.clear();
+            for (const auto& [i, asked] : boundaryAsked)
+            {
+                const label p = active[i];
+                if (mesh.points[p] == asked) continue;
+                const std::size_t k = std::lower_bound(movedPoints.begin(), movedPoints.end(), p) -
+                                      movedPoints.begin();
+                if (k == movedPoints.size() || movedPoints[k] != p) continue;
+                if (mesh.points[p] == before[k]) continue;
+                if (surface->nearest(mesh.points[p]).distanceSqr <=
+                    surface->nearest(before[k]).distanceSqr)
+                    continue;
+                undoPoints.push_back(p);
+                undoTo.push_back(before[k]);
+            }
+            if (!undoPoints.empty()) moveSafely(mesh, addr, undoPoints, undoTo, options.safe, geom);
+        }
 
         // Quality guard: undo moves that made the worst face around a point worse
         // than both its old worst and the guard angle (only a point that moved can).
