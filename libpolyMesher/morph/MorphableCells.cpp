@@ -148,10 +148,65 @@ private:
     std::vector<char> isB_, touchesB_;
     std::vector<std::array<label, 3>> tris_;
 };
+
+// Gives pit vertices (peeled here, not given, more than half of their neighbours with
+// cells) their cell back when it and every cell neighbour then pass the link test.
+// Sequential in point order and repeated while anything changes: deterministic, and
+// every cell passes afterwards because each change re-tests all the links it touches.
+label refillPitVertices(const TetMesh& tm, const std::vector<label>& vtStart,
+                        const std::vector<label>& vt, const std::vector<char>& given,
+                        std::vector<char>& noCell)
+{
+    LinkTester tester(tm, vtStart, vt, noCell);
+    std::vector<label> pits, nbrs;
+    for (label v = 0; v < tm.nPoints(); ++v)
+    {
+        if (noCell[v] && !given[v]) pits.push_back(v);
+    }
+    label nRefilled = 0;
+    const int maxRounds = 10;
+    for (int round = 0; round < maxRounds; ++round)
+    {
+        bool changed = false;
+        for (label v : pits)
+        {
+            if (!noCell[v]) continue;
+            nbrs.clear();
+            for (label k = vtStart[v]; k < vtStart[v + 1]; ++k)
+            {
+                for (label x : tm.tets[vt[k]])
+                {
+                    if (x != v) nbrs.push_back(x);
+                }
+            }
+            std::sort(nbrs.begin(), nbrs.end());
+            nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+            std::size_t nWithCell = 0;
+            for (label x : nbrs) nWithCell += !noCell[x];
+            if (2 * nWithCell <= nbrs.size()) continue;
+            noCell[v] = 0;
+            label bridge = -1;
+            bool ok = tester.test(v, bridge) == Verdict::ok;
+            for (std::size_t i = 0; ok && i < nbrs.size(); ++i)
+            {
+                if (!noCell[nbrs[i]]) ok = tester.test(nbrs[i], bridge) == Verdict::ok;
+            }
+            if (!ok)
+            {
+                noCell[v] = 1;
+                continue;
+            }
+            ++nRefilled;
+            changed = true;
+        }
+        if (!changed) break;
+    }
+    return nRefilled;
+}
 } // namespace
 
 void peelUnmorphableCells(const TetMesh& tm, std::vector<char>& cellVertex,
-                          MorphableCellsStats* stats)
+                          MorphableCellsStats* stats, bool refillPits)
 {
     const label nP = tm.nPoints();
     if (cellVertex.empty()) cellVertex.assign(nP, 1);
@@ -167,6 +222,7 @@ void peelUnmorphableCells(const TetMesh& tm, std::vector<char>& cellVertex,
         nInternal += !noCell[v];
         if (!cellVertex[v]) noCell[v] = 1;
     }
+    const std::vector<char> given = refillPits ? noCell : std::vector<char>();
     // Tets of each point (CSR).
     std::vector<label> vtStart(nP + 1, 0);
     for (const auto& t : tm.tets)
@@ -248,6 +304,7 @@ void peelUnmorphableCells(const TetMesh& tm, std::vector<char>& cellVertex,
         std::sort(candidates.begin(), candidates.end());
         for (label x : candidates) mark[x] = 0;
     }
+    if (refillPits) s.nRefilled = refillPitVertices(tm, vtStart, vt, given, noCell);
     label nPeeled = 0;
     for (label v = 0; v < nP; ++v)
     {

@@ -23,11 +23,12 @@ PolyMesh dualAndMorph(const TetMesh& tm, const PolyDualOptions& dualOptions,
         if (options.peel)
         {
             MorphableCellsStats ls;
-            peelUnmorphableCells(tm, cellVertex, &ls);
+            peelUnmorphableCells(tm, cellVertex, &ls, options.refillPits);
             s.links.nInternal = ls.nInternal;
             s.links.nPeeled = ls.nPeeled;
             s.links.nSeveralPieces += ls.nSeveralPieces;
             s.links.nTooFew += ls.nTooFew;
+            s.links.nRefilled += ls.nRefilled;
             s.links.rounds += ls.rounds;
         }
         if (options.peel && s.links.nPeeled == s.links.nInternal)
@@ -90,7 +91,8 @@ void printTemplateMorphStats(const TemplateMorphStats& s, std::ostream& os)
     os << "    peeled cells: " << s.links.nPeeled << " of " << s.links.nInternal
        << " internal vertices (boundary in several pieces " << s.links.nSeveralPieces
        << ", too few neighbours " << s.links.nTooFew << ", bad merged face " << s.nPeeledWarped
-       << "); " << s.links.rounds << " peel rounds, " << s.rounds << " morph rounds\n";
+       << "), " << s.links.nRefilled << " pit vertices given their cell back; " << s.links.rounds
+       << " peel rounds, " << s.rounds << " morph rounds\n";
     os << "    boundary cells " << m.nBoundaryCells << ", merged faces " << m.nMergedFaces << " in "
        << m.nMergedCells << " cells, edge points removed " << m.nEdgePoints << ", worst warp "
        << m.maxWarpAngle << " deg; " << m.nMultiEdgeContacts

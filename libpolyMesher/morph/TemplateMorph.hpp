@@ -20,7 +20,8 @@ namespace pm
 struct TemplateMorphOptions
 {
     BoundaryMorphOptions morph;
-    bool peel = true; // false: plain morphBoundary on the full dual (split-back only)
+    bool peel = true;       // false: plain morphBoundary on the full dual (split-back only)
+    bool refillPits = true; // see MorphableCells.hpp
     int maxRounds = 4;
 };
 

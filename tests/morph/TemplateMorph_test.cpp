@@ -5,6 +5,9 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "../dual/MeshChecks.hpp"
 #include "../dual/TetFixtures.hpp"
 #include "core/Error.hpp"
@@ -57,6 +60,18 @@ Tets carve(const Tets& t, const std::function<bool(const Point&)>& keep)
     }
     return out;
 }
+
+// The L-shaped block with a slot (concave edge along z): its peels leave a few pits.
+Tets slottedBlock()
+{
+    return carve(bccBlock(14),
+                 [](const Point& c)
+                 {
+                     const bool notch = c.x() > 9 && c.y() > 9;
+                     const bool slot = c.x() > 5 && c.x() < 7 && c.z() > 8;
+                     return !notch && !slot;
+                 });
+}
 } // namespace
 
 TEST(TemplateMorph, BccBlockEdgesAreChamferedAndEveryCellHasOneBoundaryFace)
@@ -82,15 +97,8 @@ TEST(TemplateMorph, BccBlockEdgesAreChamferedAndEveryCellHasOneBoundaryFace)
 
 TEST(TemplateMorph, StairSteppedBlockWithConcaveEdgesAndASlot)
 {
-    const int n = 14;
     // An L-shaped block (concave edge along z) with a slot two cells wide cut into it.
-    const Tets t = carve(bccBlock(n),
-                         [](const Point& c)
-                         {
-                             const bool notch = c.x() > 9 && c.y() > 9;
-                             const bool slot = c.x() > 5 && c.x() < 7 && c.z() > 8;
-                             return !notch && !slot;
-                         });
+    const Tets t = slottedBlock();
     const TetMesh tm = tetMeshFromTets(t.points, t.tets);
     TemplateMorphStats stats;
     const PolyMesh m = dualAndMorph(tm, {}, {}, &stats);
@@ -169,4 +177,49 @@ TEST(TemplateMorph, SameResultWithOneAndTwoThreads)
     EXPECT_EQ(a.faceVertices, b.faceVertices);
     EXPECT_EQ(a.owner, b.owner);
     EXPECT_EQ(a.neighbour, b.neighbour);
+}
+
+TEST(TemplateMorph, PitsLeftByThePeelsGetTheirCellsBack)
+{
+    const Tets t = slottedBlock();
+    const TetMesh tm = tetMeshFromTets(t.points, t.tets);
+    std::vector<char> without, with;
+    MorphableCellsStats sWithout, sWith;
+    peelUnmorphableCells(tm, without, &sWithout, false);
+    peelUnmorphableCells(tm, with, &sWith, true);
+    EXPECT_EQ(sWithout.nRefilled, 0);
+    ASSERT_GT(sWith.nRefilled, 0);
+    EXPECT_EQ(sWith.nPeeled, sWithout.nPeeled - sWith.nRefilled);
+    // The refill only gives cells back, each to a vertex most of whose neighbours have one.
+    std::vector<std::vector<label>> nbrs(tm.nPoints());
+    for (const auto& tet : tm.tets)
+    {
+        for (label a : tet)
+        {
+            for (label b : tet)
+            {
+                if (a != b) nbrs[a].push_back(b);
+            }
+        }
+    }
+    label nGiven = 0;
+    for (label v = 0; v < tm.nPoints(); ++v)
+    {
+        EXPECT_GE(with[v], without[v]) << "vertex " << v << " lost its cell";
+        if (with[v] == without[v]) continue;
+        ++nGiven;
+        auto& n = nbrs[v];
+        std::sort(n.begin(), n.end());
+        n.erase(std::unique(n.begin(), n.end()), n.end());
+        label nWithCell = 0;
+        for (label x : n) nWithCell += with[x] != 0;
+        EXPECT_GT(2 * nWithCell, static_cast<label>(n.size())) << "vertex " << v;
+    }
+    EXPECT_EQ(nGiven, sWith.nRefilled);
+    // And the morph still gives every boundary cell one boundary face.
+    TemplateMorphStats stats;
+    const PolyMesh m = dualAndMorph(tm, {}, {}, &stats);
+    EXPECT_EQ(stats.links.nRefilled, sWith.nRefilled);
+    expectValidWithOneBoundaryFacePerCell(m);
+    EXPECT_EQ(stats.nMultiFaceCells, 0);
 }
