@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <tuple>
 #include <unordered_map>
@@ -10,6 +11,7 @@
 
 #include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
+#include "fitting/FeatureCaptureSlide.hpp"
 #include "fitting/FeatureChains.hpp"
 #include "fitting/Projection.hpp"
 #include "fitting/QualityGuard.hpp"
@@ -287,8 +289,9 @@ struct MoveOutcome
 // target of pts[i] (pts ascending).
 MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
                             const RegionProjector& onRegion, const std::vector<label>& pts,
-                            const std::vector<Point>& target, const std::vector<char>& held,
-                            const FeatureCaptureOptions& options, FittingGeometry& geom)
+                            std::vector<Point>& target, const std::vector<char>& held,
+                            const FeatureCaptureOptions& options, FittingGeometry& geom,
+                            const std::function<void()>& beforeGuard = {})
 {
     MoveOutcome out;
     if (pts.empty()) return out;
@@ -332,6 +335,7 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
         relaxBoundaryBand(mesh, addr, onRegion, active, held, options, geom);
         so.bandSeeds = active;
         smoothMesh(mesh, addr, still, so, nullptr, geom);
+        if (beforeGuard) beforeGuard();
         // Faces pushed beyond the bound go back towards where the step started (as in
         // the projection); the next step tries again from there.
         guardQuality(mesh, addr, before, options.stepGuard, geom);
@@ -539,8 +543,40 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<Point> snappedTarget(snapped.size());
     for (std::size_t i = 0; i < snapped.size(); ++i) snappedTarget[i] = target[snapped[i]];
     std::vector<Point>().swap(target);
+    // The chain points at their places slide along their curves before each step's
+    // guard (see FeatureCaptureSlide); those that slid take their new place as target.
+    label nSlid = 0;
+    auto slide = [&]()
+    {
+        std::vector<std::vector<char>> slides(mc.chains.size());
+        for (std::size_t c = 0; c < mc.chains.size(); ++c)
+        {
+            slides[c].assign(mc.chains[c].size(), 0);
+            for (std::size_t i = 1; i + 1 < mc.chains[c].size(); ++i)
+            {
+                const label p = mc.chains[c][i];
+                if (role[p] != 1) continue;
+                const std::size_t k =
+                    std::lower_bound(snapped.begin(), snapped.end(), p) - snapped.begin();
+                slides[c][i] = mesh.points[p] == snappedTarget[k];
+            }
+        }
+        ChainSlideOptions so;
+        so.safe = options.safe;
+        const ChainSlideResult sr =
+            slideChainPoints(mesh, addr, fc, mc.chains, slides, cellSize, so, geom);
+        for (std::size_t c = 0; c < mc.chains.size(); ++c)
+            for (std::size_t i = 1; i + 1 < mc.chains[c].size(); ++i)
+            {
+                if (!slides[c][i]) continue;
+                const label p = mc.chains[c][i];
+                snappedTarget[std::lower_bound(snapped.begin(), snapped.end(), p) -
+                              snapped.begin()] = mesh.points[p];
+            }
+        nSlid += sr.nSlid;
+    };
     const MoveOutcome oe =
-        moveOntoTargets(mesh, addr, onRegion, snapped, snappedTarget, held, options, geom);
+        moveOntoTargets(mesh, addr, onRegion, snapped, snappedTarget, held, options, geom, slide);
     for (label p : addr.boundaryPoints)
     {
         if (!role[p] ||
@@ -554,6 +590,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
             ++res.nEdgePoints;
     }
     res.nRejected = oe.nGaveUp;
+    res.nSlid = nSlid;
     const MoveOutcome& worst = oe;
     if (worst.worstPoint != noLabel)
     {
@@ -603,7 +640,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     info() << "    feature chains: " << res.nCurves << " curves (" << res.nConcaveCurves
            << " concave), " << fc.nodes.size() << " nodes; " << mc.nCapturedNodes << " nodes and "
            << res.nChains << " curves found on the mesh; " << res.nCornerPoints + res.nEdgePoints
-           << " points snapped, " << res.nRejected << " gave up";
+           << " points snapped (" << res.nSlid << " slides along the curves), " << res.nRejected
+           << " gave up";
     if (res.nRejected > 0)
         info() << " (worst at (" << res.worstGaveUp.x() << ' ' << res.worstGaveUp.y() << ' '
                << res.worstGaveUp.z() << "), " << res.worstGaveUpRelative

@@ -8,15 +8,19 @@
 // through SafeMove with the neighbourhood following (the displacement carried, fading,
 // into a few interior layers and two boundary rings kept on their own surface region),
 // then the boundary around the chains spreads out on its regions (boundary Laplacian),
-// a band of cells is smoothed and faces pushed beyond the fitting's quality bound are
-// blended back. Points held back retry with a wider neighbourhood; those that still
-// cannot reach their place give up, counted and logged (the worst one's place). The
-// boundary points around the chains then go back onto their regions. Captured points
-// are marked fixed for the later smoothing.
-// Concave edges are reachable because the template's cells in the solid's corner are
-// peeled before the dual is made (workflow/ConcaveCornerPeel); otherwise the boundary
-// stays a cell beyond the edge and pulling it back folds those cells. Weak: the last
-// cells next to corners, and about a quarter of the concave edges' length.
+// a band of cells is smoothed, the chain points that are on their curves slide along
+// them to where the faces of their cells are most orthogonal (FeatureCaptureSlide: near
+// corners their projections make the small faces hanging off the chain 65 to 70 degrees
+// non-orthogonal, and the bound below then undid the corners), and faces pushed beyond
+// the fitting's quality bound are blended back. Points held back retry with a wider neighbourhood;
+// those that still cannot reach their place give up, counted and logged (the worst one's place).
+// The boundary points around the chains then go back onto their regions. Captured points are marked
+// fixed for the later smoothing. Concave edges are reachable because the template's cells in the
+// solid's corner are peeled before the dual is made (workflow/ConcaveCornerPeel); otherwise the
+// boundary stays a cell beyond the edge and pulling it back folds those cells. Weak: the last cells
+// next to the nodes where a concave edge meets convex ones (the one boundary face of a region
+// there wraps round the region's reflex corner, and snapping it would invert its cell), a few next
+// to box corners, and a sixth of the concave edges' length.
 #pragma once
 
 #include <vector>
@@ -46,7 +50,9 @@ struct FeatureCaptureOptions
     SafeMoveOptions safe;
     // After each step, faces worse than this (and than before the step) move back.
     // Non-orthogonality 5 degrees inside the fitting's last guard (65), so later stages
-    // have room; skewness at its bound (3: tighter leaves box corners uncaptured).
+    // have room (at 65 the cut cube misses 17 of its 702 convex samples instead of 34,
+    // but the final maximum on the other shared cases rises by up to 7 degrees, over 60
+    // on the elbow); skewness at its bound (3: tighter leaves box corners uncaptured).
     QualityGuardOptions stepGuard{60.0, 3.0, 200};
 };
 
@@ -61,6 +67,7 @@ struct FeatureCaptureResult
     label nCurves = 0;                 // feature curves between nodes
     label nConcaveCurves = 0;          // of them concave seen from the mesh
     label nChains = 0;                 // curves followed by a chain of mesh edges
+    label nSlid = 0;                   // chain point moves along their curves (quality)
     label nReprojected = 0;            // boundary points around the chains put back on their region
     Point worstGaveUp = Point::Zero(); // the point farthest from its place among those
     double worstGaveUpDistance = 0.0;

@@ -398,7 +398,9 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
                         if (r == p) continue;
                         double w = edgeCost(q, r);
                         if (w == GREAT) continue;
-                        if (turnsRoundSmallFace(p, q, r)) w += 10.0 * h;
+                        // Not along a concave curve: there the detour costs more of the
+                        // curve than the flat face (cut cube: 28 -> 20 of 117 samples missed).
+                        if (!curve.concave && turnsRoundSmallFace(p, q, r)) w += 10.0 * h;
                         relax(e2, c + w, e);
                     }
                 }

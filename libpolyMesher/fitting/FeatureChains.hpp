@@ -6,8 +6,9 @@
 // cheapest path of boundary mesh edges between its two node points (Dijkstra over
 // directed edges, so a turn can be priced): through a corridor around the curve,
 // widened when it holds no path; an edge costs its length times 1 + w (d / h)^2 for its
-// distance d from the curve; a turn round a boundary face of at most four corners
-// (which would leave it flat once snapped) costs ten cells more; an edge between two
+// distance d from the curve; along a convex curve a turn round a boundary face of at
+// most four corners (which would leave it flat once snapped) costs ten cells more (along
+// a concave one the detour misses more of the curve than it saves); an edge between two
 // boundary faces of one cell is cheap along a convex curve (that cell is the corner
 // cell) and dear along a concave one (it would be pinched). Chains never share points
 // except at nodes (so they cannot cross), and curves left without a path go first in a

@@ -5,11 +5,14 @@
 
 #include "CurveCoverage.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "TestMeshes.hpp"
 #include "fitting/BoundaryFitter.hpp"
 #include "fitting/CellGeometry.hpp"
+#include "fitting/FeatureCaptureSlide.hpp"
 #include "fitting/FeatureChains.hpp"
 #include "surface/FeatureEdges.hpp"
 
@@ -136,4 +139,60 @@ TEST(FeatureCapture, RotatedBlockCaptureAloneFollowsEveryEdge)
     EXPECT_EQ(r.nRejected, 0);
     EXPECT_EQ(meshStats(m, addr, geom).nInvertedTets, 0);
     EXPECT_EQ(uncoveredOnAllCurves(m, box, 1e-6), 0);
+}
+
+namespace
+{
+// Worst non-orthogonality (degrees) of the internal faces, from the fitting's geometry.
+double worstNonOrtho(const PolyMesh& m, const FittingGeometry& geom)
+{
+    double worstCos = 1.0;
+    for (label f = 0; f < m.nInternalFaces(); ++f)
+    {
+        const Vector d = geom.cells[m.neighbour[f]].centre - geom.cells[m.owner[f]].centre;
+        worstCos =
+            std::min(worstCos, d.dot(geom.faceAreas[f]) / (d.norm() * geom.faceAreas[f].norm()));
+    }
+    return std::acos(std::clamp(worstCos, -1.0, 1.0)) * 180.0 / pi;
+}
+} // namespace
+
+// A chain point on a block edge put 0.4 cells off its place along the edge tilts the
+// faces through it; sliding along the curve brings it back where they are orthogonal,
+// on the curve and between its chain neighbours; the chain ends never move.
+TEST(ChainSlide, APointShiftedAlongItsCurveSlidesBackWhereItsFacesAreOrthogonal)
+{
+    PolyMesh m = test::hexBlock(6, 0.0, 6.0); // unit cells; points 0..6 along the x edge
+    const MeshAddressing addr(m);
+    m.points[3].x() += 0.4;
+    FittingGeometry geom(m, addr);
+    const double before = worstNonOrtho(m, geom);
+    ASSERT_GT(before, 5.0);
+    FeatureCurves fc;
+    fc.nodes = {Point(0, 0, 0), Point(6, 0, 0)};
+    FeatureCurve c;
+    c.points = fc.nodes;
+    c.arcLength = {0.0, 6.0};
+    c.startNode = 0;
+    c.endNode = 1;
+    fc.curves = {c};
+    const std::vector<std::vector<label>> chains{{0, 1, 2, 3, 4, 5, 6}};
+    const std::vector<std::vector<char>> slides{{1, 1, 1, 1, 1, 1, 1}}; // ends stay anyway
+    const std::vector<double> size(m.nPoints(), 1.0);
+    const ChainSlideResult r = slideChainPoints(m, addr, fc, chains, slides, size, {}, geom);
+    EXPECT_EQ(r.nPoints, 5);
+    EXPECT_GT(r.nSlid, 0);
+    EXPECT_EQ(m.points[0], Point(0, 0, 0));
+    EXPECT_EQ(m.points[6], Point(6, 0, 0));
+    for (label p = 1; p < 6; ++p)
+    {
+        EXPECT_EQ(m.points[p].y(), 0.0) << p;
+        EXPECT_EQ(m.points[p].z(), 0.0) << p;
+        EXPECT_GT(m.points[p].x(), m.points[p - 1].x()) << p;
+    }
+    EXPECT_NEAR(m.points[3].x(), 3.0, 0.1);
+    const double after = worstNonOrtho(m, geom);
+    EXPECT_LT(after, 0.25 * before) << "before " << before << ", after " << after;
+    const FittingGeometry fresh(m, addr);
+    EXPECT_NEAR(worstNonOrtho(m, fresh), after, 1e-9); // the geometry was kept up to date
 }

@@ -234,9 +234,13 @@ TEST(FeatureCaptureWorkflow, CutCubeIsValidOnTheSurfaceAndThreadIndependent)
     expectOpenFoamMeshOk(one.caseDir);
 }
 
-// What is met today: all 21 curves have chains, and at least 90 % of the samples
-// along the convex curves are on mesh edges (the gaps are near the corners, where the
-// node points are two cells or more from the corner and some moves are refused).
+// What is met today: all 21 curves have chains, 7 of the 8 box corners are mesh points, and at most
+// 5 % of the samples along the convex curves are not on mesh edges (34 of 702; 61 before the chain
+// points slid along their curves; 17 with the capture's step bound at 65 degrees instead of 60,
+// which costs the other shared cases up to 7 degrees of final non-orthogonality): the gaps are next
+// to the four nodes where a concave curve meets convex ones, whose node points stay 0.4 to 1 cell
+// from the node (the moves would invert a cell: the one boundary face there wraps round the
+// region's reflex corner), and next to three box corners ((-1 -1 1) is 0.08 cells off).
 TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -248,15 +252,16 @@ TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
         coverage(one.caseDir, sharedDir / "cases" / "cutCubeOctree" / "geom1.stl", 1e-3);
     EXPECT_EQ(cc.nConvex, 18);
     EXPECT_EQ(cc.nConcave, 3);
-    EXPECT_LT(cc.uncoveredConvex, 0.1 * 39 * cc.nConvex);
+    EXPECT_LE(cc.uncoveredConvex, 0.05 * 39 * cc.nConvex);
     std::cout << "    cut cube: " << cc.nConvex << " convex curves, " << cc.nConcave
               << " concave; uncovered samples " << cc.uncoveredConvex << " convex, "
               << cc.uncoveredConcave << " concave (of 39 per curve)\n";
 }
 
 // The concave edges: with the template's cells in the solid's corner peeled
-// (workflow/ConcaveCornerPeel), at least three quarters of their samples are on mesh
-// edges (before that peel, 91 of the 117 samples were not).
+// (workflow/ConcaveCornerPeel), at least four fifths of their samples are on mesh edges
+// (20 of 117 missed, next to their ends; before that peel 91 were, and 28 with the
+// small-face turn priced along concave curves too).
 TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -265,11 +270,12 @@ TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
     const CurveCoverage cc =
         coverage(one.caseDir, sharedDir / "cases" / "cutCubeOctree" / "geom1.stl", 1e-3);
     EXPECT_EQ(cc.nConcave, 3);
-    EXPECT_LT(cc.uncoveredConcave, 0.25 * 39 * cc.nConcave);
+    EXPECT_LE(cc.uncoveredConcave, 0.2 * 39 * cc.nConcave);
 }
 
-// Issue 6's bar (every sharp edge followed). Not met yet: gaps near the corners, and
-// about a quarter of the concave edges' length.
+// Issue 6's bar (every sharp edge followed). Not met yet: the last cells next to the
+// four nodes on the concave edges and at three box corners, and a sixth of the concave
+// edges' length (see the two tests above).
 TEST(FeatureCaptureWorkflow, DISABLED_CutCubeEveryEdgeIsFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -329,11 +335,16 @@ TEST(FeatureCaptureWorkflow, BoxWithHolesRimsAreFollowedAndTheBoxEdgesMostly)
     expectOpenFoamMeshOk(m.caseDir);
 }
 
-// Issue 6's bar on the box edges. Not met yet: gaps next to the corners.
-TEST(FeatureCaptureWorkflow, DISABLED_BoxWithHolesEveryEdgeIsFollowedByMeshEdges)
+// Issue 6's bar on the box with holes: every box edge and rim followed, every corner
+// a mesh point (the box edges' last cells next to the corners were missed until the
+// chain points slid along their curves before each step's quality bound).
+TEST(FeatureCaptureWorkflow, BoxWithHolesEveryEdgeIsFollowedByMeshEdges)
 {
     const Meshed& m = boxWithHoles();
     ASSERT_EQ(m.status, 0) << m.log;
     const CurveCoverage cc = coverage(m.caseDir, m.caseDir / "holes.stl", 1e-3);
+    EXPECT_EQ(cc.nConvex, 24);
     EXPECT_EQ(cc.uncoveredConvex, 0);
+    EXPECT_NE(m.log.find("20 nodes and 24 curves found on the mesh"), std::string::npos) << m.log;
+    EXPECT_NE(m.log.find(", 0 gave up"), std::string::npos) << m.log;
 }

@@ -1,0 +1,262 @@
+#include "fitting/FeatureCaptureSlide.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+namespace pm
+{
+namespace
+{
+// Centre and area vector of a face with point p at x (the fitting's definitions).
+void faceWithPointAt(const PolyMesh& mesh, label f, label p, const Point& x, Point& centre,
+                     Vector& area)
+{
+    const auto fv = mesh.face(f);
+    const std::size_t n = fv.size();
+    auto at = [&](std::size_t i) -> const Point& { return fv[i] == p ? x : mesh.points[fv[i]]; };
+    Point avg = Point::Zero();
+    for (std::size_t i = 0; i < n; ++i) avg += at(i);
+    avg /= static_cast<double>(n);
+    if (n == 3)
+    {
+        centre = avg;
+        area = 0.5 * (at(1) - at(0)).cross(at(2) - at(0));
+        return;
+    }
+    Vector sumN = Vector::Zero();
+    double sumA = 0.0;
+    Point sumAc = Point::Zero();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const Point& a = at(i);
+        const Point& b = at(i + 1 == n ? 0 : i + 1);
+        const Vector ni = (b - a).cross(avg - a);
+        const double l = ni.norm();
+        sumN += ni;
+        sumA += l;
+        sumAc += l * (a + b + avg);
+    }
+    centre = sumA < ROOTVSMALL ? avg : Point(sumAc / (3.0 * sumA));
+    area = sumA < ROOTVSMALL ? Vector(Vector::Zero()) : Vector(0.5 * sumN);
+}
+
+// The worst non-orthogonality (degrees) of the internal faces of p's cells with p at x,
+// or a value above 180 when a decomposition tet of one of them would fall below
+// min(minTetQuality, its quality now).
+double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
+                        const FittingGeometry& geom, label p, const Point& x, double minTetQuality)
+{
+    const auto cells = addr.pointCells[p];
+    // Up to a few hundred faces around a point: small local buffers.
+    std::vector<label> faces;
+    std::vector<Point> fc;
+    std::vector<Vector> fa;
+    auto faceSlot = [&](label f)
+    { return std::lower_bound(faces.begin(), faces.end(), f) - faces.begin(); };
+    for (label c : cells)
+        for (label f : addr.cellFaces[c]) faces.push_back(f);
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    fc.resize(faces.size());
+    fa.resize(faces.size());
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+        const auto fv = mesh.face(faces[i]);
+        if (std::find(fv.begin(), fv.end(), p) != fv.end())
+            faceWithPointAt(mesh, faces[i], p, x, fc[i], fa[i]);
+        else
+        {
+            fc[i] = geom.faceCentres[faces[i]];
+            fa[i] = geom.faceAreas[faces[i]];
+        }
+    }
+    std::vector<Point> centre(cells.size());
+    for (std::size_t k = 0; k < cells.size(); ++k)
+    {
+        const label c = cells[k];
+        const auto cf = addr.cellFaces[c];
+        Point est = Point::Zero();
+        for (label f : cf) est += fc[faceSlot(f)];
+        est /= static_cast<double>(cf.size());
+        double sumV = 0.0;
+        Point sumVc = Point::Zero();
+        for (label f : cf)
+        {
+            const auto i = faceSlot(f);
+            double v3 = fa[i].dot(fc[i] - est);
+            if (mesh.owner[f] != c) v3 = -v3;
+            sumV += v3;
+            sumVc += v3 * (0.75 * fc[i] + 0.25 * est);
+        }
+        centre[k] = std::abs(sumV) > VSMALL ? Point(sumVc / sumV) : est;
+        // Decomposition tets (face centre, edge, cell centre).
+        double minV = GREAT, sumAbs = 0.0;
+        label nTets = 0;
+        for (label f : cf)
+        {
+            const auto i = faceSlot(f);
+            const double sign = mesh.owner[f] == c ? -1.0 : 1.0;
+            const auto fv = mesh.face(f);
+            const Vector dc = centre[k] - fc[i];
+            for (std::size_t j = 0; j < fv.size(); ++j)
+            {
+                const label a = fv[j], b = fv[j + 1 == fv.size() ? 0 : j + 1];
+                const Vector va = (a == p ? x : mesh.points[a]) - fc[i];
+                const Vector vb = (b == p ? x : mesh.points[b]) - fc[i];
+                const double v = sign * va.cross(vb).dot(dc) / 6.0;
+                minV = std::min(minV, v);
+                sumAbs += std::abs(v);
+                ++nTets;
+            }
+        }
+        const double mean = sumAbs / std::max<label>(nTets, 1);
+        const double q = mean > VSMALL ? minV / mean : -1.0;
+        if (q < std::min(minTetQuality, geom.cells[c].tetQuality)) return 360.0;
+    }
+    auto centreOf = [&](label c) -> const Point&
+    {
+        const auto it = std::lower_bound(cells.begin(), cells.end(), c);
+        return it != cells.end() && *it == c ? centre[it - cells.begin()] : geom.cells[c].centre;
+    };
+    double worstCos = 1.0;
+    const label nI = mesh.nInternalFaces();
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+        const label f = faces[i];
+        if (f >= nI) continue;
+        const Vector d = centreOf(mesh.neighbour[f]) - centreOf(mesh.owner[f]);
+        const double cosA = d.dot(fa[i]) / (d.norm() * fa[i].norm() + ROOTVSMALL);
+        worstCos = std::min(worstCos, cosA);
+    }
+    return std::acos(std::clamp(worstCos, -1.0, 1.0)) * 180.0 / pi;
+}
+} // namespace
+
+ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
+                                  const FeatureCurves& curves,
+                                  const std::vector<std::vector<label>>& chains,
+                                  const std::vector<std::vector<char>>& slides,
+                                  const std::vector<double>& size, const ChainSlideOptions& options,
+                                  FittingGeometry& geom)
+{
+    ChainSlideResult res;
+    // The sliding points, each with its curve and place in the chain.
+    struct Slider
+    {
+        label point, curve, index;
+    };
+    std::vector<Slider> sliders;
+    for (std::size_t c = 0; c < chains.size(); ++c)
+        for (std::size_t i = 1; i + 1 < chains[c].size(); ++i)
+            if (slides[c][i])
+                sliders.push_back({chains[c][i], static_cast<label>(c), static_cast<label>(i)});
+    std::sort(sliders.begin(), sliders.end(),
+              [](const Slider& a, const Slider& b) { return a.point < b.point; });
+    res.nPoints = static_cast<label>(sliders.size());
+    if (sliders.empty()) return res;
+    // Colours: greedy in point order, no two points of a colour sharing a cell (so each
+    // one's figures do not depend on another's move).
+    std::vector<std::vector<int>> cellColours(mesh.nCells());
+    std::vector<std::vector<std::size_t>> colours;
+    for (std::size_t k = 0; k < sliders.size(); ++k)
+    {
+        const label p = sliders[k].point;
+        int colour = 0;
+        for (;; ++colour)
+        {
+            bool taken = false;
+            for (label c : addr.pointCells[p])
+            {
+                const auto& cc = cellColours[c];
+                taken = taken || std::find(cc.begin(), cc.end(), colour) != cc.end();
+            }
+            if (!taken) break;
+        }
+        for (label c : addr.pointCells[p]) cellColours[c].push_back(colour);
+        if (static_cast<int>(colours.size()) <= colour) colours.resize(colour + 1);
+        colours[colour].push_back(k);
+    }
+    std::vector<std::vector<int>>().swap(cellColours);
+
+    auto parameterOf = [&](label c, label q)
+    {
+        double d;
+        return curves.curves[c].nearestParameter(mesh.points[q], d);
+    };
+    for (int pass = 0; pass < options.nPasses; ++pass)
+    {
+        label nPass = 0;
+        for (const std::vector<std::size_t>& colour : colours)
+        {
+            std::vector<Point> best(colour.size());
+            std::vector<char> moves(colour.size(), 0);
+            tbb::parallel_for(std::size_t(0), colour.size(),
+                              [&](std::size_t i)
+                              {
+                                  const Slider& s = sliders[colour[i]];
+                                  const FeatureCurve& curve = curves.curves[s.curve];
+                                  const std::vector<label>& chain = chains[s.curve];
+                                  const label p = s.point;
+                                  const double s0 = parameterOf(s.curve, p);
+                                  const double sPrev = parameterOf(s.curve, chain[s.index - 1]);
+                                  const double sNext = parameterOf(s.curve, chain[s.index + 1]);
+                                  // Strictly between the chain neighbours, so the chain keeps its
+                                  // order.
+                                  const double lo = sPrev + 0.2 * (s0 - sPrev);
+                                  const double hi = sNext - 0.2 * (sNext - s0);
+                                  const double now =
+                                      worstWithPointAt(mesh, addr, geom, p, mesh.points[p],
+                                                       options.safe.minTetQuality);
+                                  double bestWorst = now;
+                                  const double h = options.stepSize * size[p];
+                                  for (int k = -options.nCandidates; k <= options.nCandidates; ++k)
+                                  {
+                                      if (k == 0) continue;
+                                      const double sk = s0 + k * h;
+                                      if (sk <= lo || sk >= hi) continue;
+                                      const Point x = curve.at(sk);
+                                      const double w = worstWithPointAt(mesh, addr, geom, p, x,
+                                                                        options.safe.minTetQuality);
+                                      if (w < bestWorst - options.minGain)
+                                      {
+                                          bestWorst = w;
+                                          best[i] = x;
+                                          moves[i] = 1;
+                                      }
+                                  }
+                              });
+            std::vector<label> movers;
+            std::vector<Point> trial, from;
+            for (std::size_t i = 0; i < colour.size(); ++i)
+            {
+                if (!moves[i]) continue;
+                movers.push_back(sliders[colour[i]].point);
+                trial.push_back(best[i]);
+            }
+            if (movers.empty()) continue;
+            std::vector<Point> wanted = trial;
+            for (label p : movers) from.push_back(mesh.points[p]);
+            moveSafely(mesh, addr, movers, trial, options.safe, geom);
+            // Part of the way is off a curved curve: back to where it was.
+            std::vector<label> back;
+            std::vector<Point> backTo;
+            for (std::size_t i = 0; i < movers.size(); ++i)
+            {
+                if (mesh.points[movers[i]] == wanted[i])
+                    ++nPass;
+                else if (mesh.points[movers[i]] != from[i])
+                {
+                    back.push_back(movers[i]);
+                    backTo.push_back(from[i]);
+                }
+            }
+            moveSafely(mesh, addr, back, backTo, options.safe, geom);
+        }
+        res.nSlid += nPass;
+        if (nPass == 0) break;
+    }
+    return res;
+}
+} // namespace pm
