@@ -38,7 +38,11 @@ struct ProjectionOptions
     int finalRelaxSteps = 2;
     int interiorIterationsPerStep = 3;
     double interiorRelax = 0.5;
-    int nBandLayers = 0; // > 0: only that many layers of cells along the boundary are smoothed
+    // Only this many layers of cells along the boundary are smoothed (0: the whole mesh).
+    // Twice the displacement layers: deeper points moved less than the smoother's minimum
+    // move anyway (same quality on the shared cases), but the whole-mesh cell checks took
+    // a third of the projection's time on a sphere in a large box.
+    int nBandLayers = 6;
     // The boundary displacement of each step is carried into this many layers of interior
     // points (by edges), fading linearly, so the cells next to the boundary move with it
     // instead of being squashed (0: boundary points only).
