@@ -40,7 +40,9 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     info() << "Boundary fitting: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
            << mesh.nBoundaryFaces() << " boundary), " << mesh.nPoints() << " points\n";
     Timer t;
-    const MeshAddressing addr(mesh);
+    // Held only while points move: freed before the patches regroup the boundary faces.
+    std::optional<MeshAddressing> ownAddr(std::in_place, mesh);
+    const MeshAddressing& addr = *ownAddr;
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
     // Kept up to date with mesh.points by every step below.
     FittingGeometry geom(mesh, addr);
@@ -158,6 +160,12 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
            << res.distance.maxRelativeDistance << ", 99th percentile "
            << res.distance.p99RelativeDistance << "; " << res.distance.nAboveTolerance
            << " points above " << fidelityTolerance << '\n';
+
+    // The points are where they stay: the connectivity and geometry of the fitting go
+    // before the patch assignment copies the boundary faces.
+    geom = FittingGeometry();
+    ownAddr.reset();
+    std::vector<char>().swap(fixed);
 
     if (options.assignPatches)
     {

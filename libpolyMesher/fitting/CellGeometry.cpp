@@ -314,36 +314,44 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
     const label nF = mesh.nFaces();
     const label nI = mesh.nInternalFaces();
     const std::vector<CellFigures>& shapes = geom.cells;
-    std::vector<double> cosine(nI), skewness(nF);
-    tbb::parallel_for(label(0), nF,
-                      [&](label f)
-                      {
-                          const Point& cf = geom.faceCentres[f];
-                          const Vector& sf = geom.faceAreas[f];
-                          const Point& cp = shapes[mesh.owner[f]].centre;
-                          if (f < nI)
-                          {
-                              const Point& cn = shapes[mesh.neighbour[f]].centre;
-                              const Vector d = cn - cp;
-                              cosine[f] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
-                              skewness[f] = faceSkewness(mesh, mesh.points, f, cf, sf, cp, &cn);
-                          }
-                          else
-                          {
-                              skewness[f] = faceSkewness(mesh, mesh.points, f, cf, sf, cp, nullptr);
-                          }
-                      });
     MeshStats st;
     double minCos = 1.0;
     double sumCos = 0.0;
     double maxSkew = 0.0;
-    // Sequential sums keep the figures independent of the thread count.
-    for (label f = 0; f < nI; ++f)
+    // The faces go in chunks (figures in parallel, then summed in face order, so the
+    // figures do not depend on the thread count) and no per-face array is held.
+    constexpr label chunk = label(1) << 16;
+    std::vector<double> cosine(std::min(chunk, nF)), skewness(std::min(chunk, nF));
+    for (label f0 = 0; f0 < nF; f0 += chunk)
     {
-        minCos = std::min(minCos, cosine[f]);
-        sumCos += cosine[f];
+        const label n = std::min(chunk, nF - f0);
+        tbb::parallel_for(label(0), n,
+                          [&](label i)
+                          {
+                              const label f = f0 + i;
+                              const Point& cf = geom.faceCentres[f];
+                              const Vector& sf = geom.faceAreas[f];
+                              const Point& cp = shapes[mesh.owner[f]].centre;
+                              if (f < nI)
+                              {
+                                  const Point& cn = shapes[mesh.neighbour[f]].centre;
+                                  const Vector d = cn - cp;
+                                  cosine[i] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+                                  skewness[i] = faceSkewness(mesh, mesh.points, f, cf, sf, cp, &cn);
+                              }
+                              else
+                              {
+                                  skewness[i] =
+                                      faceSkewness(mesh, mesh.points, f, cf, sf, cp, nullptr);
+                              }
+                          });
+        for (label i = 0; i < n && f0 + i < nI; ++i)
+        {
+            minCos = std::min(minCos, cosine[i]);
+            sumCos += cosine[i];
+        }
+        for (label i = 0; i < n; ++i) maxSkew = std::max(maxSkew, skewness[i]);
     }
-    for (label f = 0; f < nF; ++f) maxSkew = std::max(maxSkew, skewness[f]);
     auto deg = [](double c) { return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / pi; };
     st.maxNonOrtho = nI > 0 ? deg(minCos) : 0.0;
     st.avgNonOrtho = nI > 0 ? deg(sumCos / nI) : 0.0;

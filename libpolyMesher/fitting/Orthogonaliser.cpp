@@ -36,11 +36,14 @@ FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label
 }
 
 // Worst cosine and worst skewness over the faces of each cell in cells. Each face is
-// evaluated once (into faceCos and faceSkew, by face), not once per cell.
+// evaluated once, not once per cell: the faces of the cells go in chunks (figures in
+// parallel, then each one taken into its cells' worst), so no per-face array of the
+// mesh's size is held. Min and max do not depend on the order the faces come in.
 struct CellWorst
 {
-    std::vector<double> faceCos, faceSkew;
-    std::vector<char> faceMark;
+    static constexpr std::size_t chunk = std::size_t(1) << 16;
+    std::vector<FaceFigures> chunkFig;
+    std::vector<char> faceMark, cellIn;
     std::vector<label> faces;
 
     void operator()(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
@@ -48,12 +51,18 @@ struct CellWorst
                     std::vector<double>& worstSkew)
     {
         const label nF = mesh.nFaces();
-        faceCos.resize(nF);
-        faceSkew.resize(nF);
+        const label nC = mesh.nCells();
+        // Every cell: every face, in order, with no list of them.
+        const bool all = static_cast<label>(cells.size()) == nC;
         faceMark.resize(nF, 0);
+        cellIn.resize(nC, 0);
         faces.clear();
         for (label c : cells)
         {
+            worstCos[c] = 1.0;
+            worstSkew[c] = 0.0;
+            cellIn[c] = 1;
+            if (all) continue;
             for (label f : addr.cellFaces[c])
             {
                 if (faceMark[f]) continue;
@@ -61,28 +70,30 @@ struct CellWorst
                 faces.push_back(f);
             }
         }
-        tbb::parallel_for(std::size_t(0), faces.size(),
-                          [&](std::size_t i)
-                          {
-                              const label f = faces[i];
-                              const FaceFigures ff = faceFigures(mesh, geom, f);
-                              faceCos[f] = ff.cosine;
-                              faceSkew[f] = ff.skewness;
-                          });
+        const std::size_t nFaces = all ? std::size_t(nF) : faces.size();
+        chunkFig.resize(std::min(chunk, nFaces));
+        auto take = [&](label c, const FaceFigures& ff)
+        {
+            if (!cellIn[c]) return;
+            worstCos[c] = std::min(worstCos[c], ff.cosine);
+            worstSkew[c] = std::max(worstSkew[c], ff.skewness);
+        };
+        for (std::size_t i0 = 0; i0 < nFaces; i0 += chunk)
+        {
+            const std::size_t n = std::min(chunk, nFaces - i0);
+            auto faceAt = [&](std::size_t i) { return all ? label(i) : faces[i]; };
+            tbb::parallel_for(std::size_t(0), n,
+                              [&](std::size_t j)
+                              { chunkFig[j] = faceFigures(mesh, geom, faceAt(i0 + j)); });
+            for (std::size_t j = 0; j < n; ++j)
+            {
+                const label f = faceAt(i0 + j);
+                take(mesh.owner[f], chunkFig[j]);
+                if (f < mesh.nInternalFaces()) take(mesh.neighbour[f], chunkFig[j]);
+            }
+        }
         for (label f : faces) faceMark[f] = 0;
-        tbb::parallel_for(std::size_t(0), cells.size(),
-                          [&](std::size_t i)
-                          {
-                              const label c = cells[i];
-                              double wc = 1.0, ws = 0.0;
-                              for (label f : addr.cellFaces[c])
-                              {
-                                  wc = std::min(wc, faceCos[f]);
-                                  ws = std::max(ws, faceSkew[f]);
-                              }
-                              worstCos[c] = wc;
-                              worstSkew[c] = ws;
-                          });
+        for (label c : cells) cellIn[c] = 0;
     }
 };
 
@@ -126,6 +137,7 @@ struct IdealPlanes
         faces = pointFaces;
         std::sort(faces.begin(), faces.end());
         faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+        faces.shrink_to_fit();
         pointSlots.list.resize(pointFaces.size());
         for (std::size_t i = 0; i < pointFaces.size(); ++i)
         {
@@ -219,8 +231,10 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         char frozen = 0, undo = 0;
     };
     std::vector<PointState> state(active.size());
-    std::vector<Point> trial, moverBefore;
-    std::vector<label> movers, undone, undonePoints, changedCells;
+    // Trial positions of the movers only; SafeMove leaves their positions before the
+    // move in the same array (moverBefore).
+    std::vector<Point> trial, moverBefore, backTo;
+    std::vector<label> movers, undone, undonePoints, changedCells, backPoints;
     std::vector<std::pair<std::size_t, Point>> boundaryAsked; // by index into movers
     std::vector<char> cellMark(nC, 0);
     auto pointWorst = [&](label p, double& wc, double& ws)
@@ -249,54 +263,66 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         std::sort(cells.begin(), cells.end());
     };
     IdealPlanes planes(mesh, addr, active);
-    // Trial positions by index into active, not per mesh point.
-    trial.resize(active.size());
-    for (std::size_t i = 0; i < active.size(); ++i) trial[i] = mesh.points[active[i]];
+    // Proposals go in chunks of the active points; only those that move are kept.
+    constexpr std::size_t chunk = std::size_t(1) << 16;
+    std::vector<Point> chunkTrial(std::min(chunk, active.size()));
     for (int it = 0; it < options.nIterations && !active.empty(); ++it)
     {
         ++res.nIterations;
         planes.update(mesh, geom, options.badFaceWeight);
-        tbb::parallel_for(std::size_t(0), active.size(),
-                          [&](std::size_t i)
-                          {
-                              const label p = active[i];
-                              PointState& st = state[i];
-                              if (st.frozen) return;
-                              pointWorst(p, st.cosBefore, st.skewBefore);
-                              Vector step =
-                                  st.stepScale * options.relax * planes.step(i, mesh.points[p]);
-                              double volume = 0.0;
-                              for (label c : addr.pointCells[p])
-                                  volume += std::abs(geom.cells[c].volume);
-                              const double s2 = step.squaredNorm();
-                              const double m3h3 = minMove3 * volume /
-                                                  static_cast<double>(addr.pointCells[p].size());
-                              if (s2 * s2 * s2 < m3h3 * m3h3) return;
-                              if (addr.isBoundaryPoint[p])
-                              {
-                                  // Slide: drop the normal part, then back onto the surface.
-                                  Vector n = Vector::Zero();
-                                  for (label f : addr.pointBoundaryFaces[p]) n += geom.faceAreas[f];
-                                  const double mag = n.norm();
-                                  if (mag < VSMALL) return;
-                                  n /= mag;
-                                  step -= step.dot(n) * n;
-                                  const NearestHit hit = surface->nearest(mesh.points[p] + step);
-                                  if (!hit.hit()) return;
-                                  trial[i] = hit.point;
-                                  return;
-                              }
-                              trial[i] = mesh.points[p] + step;
-                          });
-        // The points that move (indices into active) and the cells that change with them.
+        // The points that move (indices into active, their points and trial positions).
         movers.clear();
         undonePoints.clear();
-        for (std::size_t i = 0; i < active.size(); ++i)
+        // One buffer, reserved for every active point (only the pages the movers fill
+        // count): it holds the trial positions, then the positions before the move.
+        if (trial.capacity() < moverBefore.capacity()) trial.swap(moverBefore);
+        trial.reserve(active.size());
+        trial.clear();
+        for (std::size_t i0 = 0; i0 < active.size(); i0 += chunk)
         {
-            const label p = active[i];
-            if (trial[i] == mesh.points[p]) continue;
-            movers.push_back(static_cast<label>(i));
-            undonePoints.push_back(p); // the movers' points, for cellsAround
+            const std::size_t n = std::min(chunk, active.size() - i0);
+            tbb::parallel_for(
+                std::size_t(0), n,
+                [&](std::size_t j)
+                {
+                    const std::size_t i = i0 + j;
+                    const label p = active[i];
+                    Point& to = chunkTrial[j];
+                    to = mesh.points[p];
+                    PointState& st = state[i];
+                    if (st.frozen) return;
+                    pointWorst(p, st.cosBefore, st.skewBefore);
+                    Vector step = st.stepScale * options.relax * planes.step(i, mesh.points[p]);
+                    double volume = 0.0;
+                    for (label c : addr.pointCells[p]) volume += std::abs(geom.cells[c].volume);
+                    const double s2 = step.squaredNorm();
+                    const double m3h3 =
+                        minMove3 * volume / static_cast<double>(addr.pointCells[p].size());
+                    if (s2 * s2 * s2 < m3h3 * m3h3) return;
+                    if (addr.isBoundaryPoint[p])
+                    {
+                        // Slide: drop the normal part, then back onto the surface.
+                        Vector n = Vector::Zero();
+                        for (label f : addr.pointBoundaryFaces[p]) n += geom.faceAreas[f];
+                        const double mag = n.norm();
+                        if (mag < VSMALL) return;
+                        n /= mag;
+                        step -= step.dot(n) * n;
+                        const NearestHit hit = surface->nearest(mesh.points[p] + step);
+                        if (!hit.hit()) return;
+                        to = hit.point;
+                        return;
+                    }
+                    to = mesh.points[p] + step;
+                });
+            for (std::size_t j = 0; j < n; ++j)
+            {
+                const label p = active[i0 + j];
+                if (chunkTrial[j] == mesh.points[p]) continue;
+                movers.push_back(static_cast<label>(i0 + j));
+                undonePoints.push_back(p); // the movers' points, for cellsAround
+                trial.push_back(chunkTrial[j]);
+            }
         }
         if (movers.empty()) break;
         cellsAround(undonePoints, changedCells);
@@ -306,18 +332,20 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
             for (std::size_t k = 0; k < movers.size(); ++k)
             {
                 const label i = movers[k];
-                if (addr.isBoundaryPoint[active[i]]) boundaryAsked.emplace_back(k, trial[i]);
+                if (addr.isBoundaryPoint[active[i]]) boundaryAsked.emplace_back(k, trial[k]);
             }
         }
-        // SafeMove keeps the movers' positions before the move (its moved points are the
-        // movers' points, in the same order).
-        moveSafely(mesh, addr, active, trial, options.safe, geom, nullptr, &moverBefore);
+        // SafeMove leaves the movers' positions before the move in trial (its moved points
+        // are the movers' points, in the same order).
+        moveSafelyInPlace(mesh, addr, undonePoints, trial, options.safe, geom);
+        moverBefore.swap(trial);
         // A sliding point SafeMove took only part of the way lies on the chord to its
         // place, off a curved surface or across an edge: back where it was, unless the
         // part brought it nearer the surface.
         if (!boundaryAsked.empty())
         {
-            bool any = false;
+            backPoints.clear();
+            backTo.clear();
             for (const auto& [k, asked] : boundaryAsked)
             {
                 const label i = movers[k];
@@ -326,10 +354,10 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                 if (surface->nearest(mesh.points[p]).distanceSqr <=
                     surface->nearest(moverBefore[k]).distanceSqr)
                     continue;
-                trial[i] = moverBefore[k];
-                any = true;
+                backPoints.push_back(p);
+                backTo.push_back(moverBefore[k]);
             }
-            if (any) moveSafely(mesh, addr, active, trial, options.safe, geom);
+            if (!backPoints.empty()) moveSafely(mesh, addr, backPoints, backTo, options.safe, geom);
         }
 
         // Undo, until none is left, the moves that made the worst face around a point
@@ -356,12 +384,13 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                                   st.undo = worseCos || worseSkew;
                               });
             undone.clear();
+            backTo.clear();
             for (std::size_t k = 0; k < movers.size(); ++k)
             {
                 PointState& st = state[movers[k]];
                 if (!st.undo) continue;
                 const label p = active[movers[k]];
-                trial[movers[k]] = moverBefore[k];
+                backTo.push_back(moverBefore[k]);
                 // Retried with half the step; a point undone three times stays.
                 st.stepScale *= 0.5f;
                 st.frozen = st.stepScale < 0.2f;
@@ -369,7 +398,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
             }
             if (undone.empty()) break;
             nUndoneNow += static_cast<label>(undone.size());
-            moveSafely(mesh, addr, active, trial, options.safe, geom);
+            moveSafely(mesh, addr, undone, backTo, options.safe, geom);
             cellsAround(undone, changedCells);
         }
         // The figures must be those of the accepted positions for the next iteration.

@@ -70,6 +70,21 @@ bool failsBound(const FaceFigures& now, const FaceFigures& ref, double cosBound,
     if (now.cosNonOrtho < std::min(cosBound, ref.cosNonOrtho - 1e-9)) return true;
     return now.skewness > std::max(maxSkew, ref.skewness + 1e-9);
 }
+
+// A reference face inside the bound with positive pyramids and tets: failsBound then
+// compares with the bound alone (the min and the max above pick the bound), so its
+// figures need not be kept.
+bool plainReference(const FaceFigures& ref, double cosBound, double maxSkew)
+{
+    return !ref.cellsInverted && ref.pyramidsOk && ref.cosNonOrtho - 1e-9 >= cosBound &&
+           ref.skewness + 1e-9 <= maxSkew;
+}
+
+bool failsBoundPlain(const FaceFigures& now, double cosBound, double maxSkew)
+{
+    return now.cellsInverted || !now.pyramidsOk || now.cosNonOrtho < cosBound ||
+           now.skewness > maxSkew;
+}
 } // namespace
 
 QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
@@ -120,7 +135,11 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
     {
         if (candidateFace[f]) cFaces.push_back(f);
     }
-    std::vector<FaceFigures> refFig(cFaces.size());
+    // Reference figures by candidate index, kept only where they can decide (see
+    // plainReference): a guard over the whole mesh then holds a byte per candidate face.
+    std::vector<char> refKept(cFaces.size(), 0);
+    std::vector<label> keptSlots; // candidate indices, ascending
+    std::vector<FaceFigures> keptFig;
     std::vector<char> bad(nF, 0);
     withReference(
         [&](const std::vector<Point>& reference)
@@ -136,27 +155,45 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
                               });
             auto refShape = [&](label c) -> const CellFigures&
             { return cellSlot[c] != noLabel ? refCell[cellSlot[c]] : geom.cells[c]; };
-            tbb::parallel_for(std::size_t(0), cFaces.size(),
-                              [&](std::size_t i)
-                              {
-                                  const label f = cFaces[i];
-                                  const bool internal = f < mesh.nInternalFaces();
-                                  Point refCentre;
-                                  Vector refArea;
-                                  faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
-                                  refFig[i] = faceFigures(mesh, reference, f, refCentre, refArea,
-                                                          refShape(mesh.owner[f]),
-                                                          internal ? &refShape(mesh.neighbour[f])
-                                                                   : nullptr);
-                              });
+            constexpr std::size_t chunk = std::size_t(1) << 16;
+            std::vector<FaceFigures> chunkFig(std::min(chunk, cFaces.size()));
+            for (std::size_t i0 = 0; i0 < cFaces.size(); i0 += chunk)
+            {
+                const std::size_t n = std::min(chunk, cFaces.size() - i0);
+                tbb::parallel_for(
+                    std::size_t(0), n,
+                    [&](std::size_t j)
+                    {
+                        const label f = cFaces[i0 + j];
+                        const bool internal = f < mesh.nInternalFaces();
+                        Point refCentre;
+                        Vector refArea;
+                        faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
+                        chunkFig[j] = faceFigures(
+                            mesh, reference, f, refCentre, refArea, refShape(mesh.owner[f]),
+                            internal ? &refShape(mesh.neighbour[f]) : nullptr);
+                    });
+                for (std::size_t j = 0; j < n; ++j)
+                {
+                    if (plainReference(chunkFig[j], cosBound, options.maxSkewness)) continue;
+                    refKept[i0 + j] = 1;
+                    keptSlots.push_back(static_cast<label>(i0 + j));
+                    keptFig.push_back(chunkFig[j]);
+                }
+            }
         });
+    // Whether face f (candidate index i) fails now.
+    auto fails = [&](std::size_t i, label f)
+    {
+        const FaceFigures now = faceFigures(mesh, mesh.points, geom, f);
+        if (!refKept[i]) return failsBoundPlain(now, cosBound, options.maxSkewness);
+        const std::size_t k =
+            std::lower_bound(keptSlots.begin(), keptSlots.end(), static_cast<label>(i)) -
+            keptSlots.begin();
+        return failsBound(now, keptFig[k], cosBound, options.maxSkewness);
+    };
     tbb::parallel_for(std::size_t(0), cFaces.size(),
-                      [&](std::size_t i)
-                      {
-                          const label f = cFaces[i];
-                          bad[f] = failsBound(faceFigures(mesh, mesh.points, geom, f), refFig[i],
-                                              cosBound, options.maxSkewness);
-                      });
+                      [&](std::size_t i) { bad[cFaces[i]] = fails(i, cFaces[i]); });
     std::vector<label> badFaces;
     for (label f : cFaces)
     {
@@ -251,8 +288,7 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
                               }
                               const auto slot = std::lower_bound(cFaces.begin(), cFaces.end(), f) -
                                                 cFaces.begin();
-                              bad[f] = failsBound(faceFigures(mesh, mesh.points, geom, f),
-                                                  refFig[slot], cosBound, options.maxSkewness);
+                              bad[f] = fails(static_cast<std::size_t>(slot), f);
                           });
         for (label f : checkFaces) faceMark[f] = 0;
         // Faces not checked keep their state: the failing ones are the old failing ones
@@ -317,24 +353,22 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
         [&](const auto& fn) { fn(reference); }, options, geom);
 }
 
-QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
-                                const PointJournal& reference, const QualityGuardOptions& options,
-                                FittingGeometry& geom)
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr, PointJournal& reference,
+                                const QualityGuardOptions& options, FittingGeometry& geom)
 {
     // The journal's moved points by point (for the look-up) and their start positions.
     std::vector<label> order(reference.points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<label>(i);
     std::sort(order.begin(), order.end(),
               [&](label a, label b) { return reference.points[a] < reference.points[b]; });
-    std::vector<label> moved, sortedPoints(order.size());
-    std::vector<Point> movedStart;
+    std::vector<label> moved, movedEntry, sortedPoints(order.size());
     for (std::size_t i = 0; i < order.size(); ++i)
     {
         const label p = reference.points[order[i]];
         sortedPoints[i] = p;
         if (mesh.points[p] == reference.start[order[i]]) continue;
         moved.push_back(p);
-        movedStart.push_back(reference.start[order[i]]);
+        movedEntry.push_back(order[i]);
     }
     // A point not in the journal has not moved: its reference is where it is.
     auto refOf = [&](label p) -> Point
@@ -348,10 +382,10 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
     auto withReference = [&](const auto& fn)
     {
         for (std::size_t i = 0; i < moved.size(); ++i)
-            std::swap(mesh.points[moved[i]], movedStart[i]);
+            std::swap(mesh.points[moved[i]], reference.start[movedEntry[i]]);
         fn(mesh.points);
         for (std::size_t i = 0; i < moved.size(); ++i)
-            std::swap(mesh.points[moved[i]], movedStart[i]);
+            std::swap(mesh.points[moved[i]], reference.start[movedEntry[i]]);
     };
     return guardMoved(mesh, addr, moved, refOf, withReference, options, geom);
 }

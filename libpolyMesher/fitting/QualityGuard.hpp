@@ -47,8 +47,8 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
                                 const QualityGuardOptions& options, FittingGeometry& geom);
 // The same with the reference given as the points that moved since journal was opened and
 // their positions then (every other point is at its reference position); the same result
-// as with a full copy of the points then.
-QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
-                                const PointJournal& reference, const QualityGuardOptions& options,
-                                FittingGeometry& geom);
+// as with a full copy of the points then. The journal's start positions are swapped into
+// mesh.points for a while (no copy of them is made) and are as before on return.
+QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr, PointJournal& reference,
+                                const QualityGuardOptions& options, FittingGeometry& geom);
 } // namespace pm

@@ -17,19 +17,22 @@ namespace
 {
 // The halving and reverting on the points in moved (ascending, each with a target
 // position different from its own): target(k) is the trial position of moved[k].
-// oldPos receives the positions before the move.
+// oldPos receives the positions before the move. inPlace: oldPos holds the targets on
+// entry (target is not called) and they are swapped with the points, so the targets and
+// the old positions share one array. A target is read again only for the few points
+// that are halved, and is kept for them from mesh.points when they first are.
 template <class Target>
 SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                          const std::vector<label>& moved, const Target& target,
                          const SafeMoveOptions& options, FittingGeometry& geom,
-                         std::vector<Point>& oldPos)
+                         std::vector<Point>& oldPos, bool inPlace = false)
 {
     const label nC = mesh.nCells();
     SafeMoveResult res;
     // Per-point and per-cell state is kept for the moved points and the cells around
     // them only (found by binary search in these ascending lists), not for the mesh.
     res.nRequested = static_cast<label>(moved.size());
-    oldPos.clear();
+    if (!inPlace) oldPos.clear();
     if (moved.empty()) return res;
     auto movedIndex = [&](label p) -> label
     {
@@ -55,15 +58,31 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                               std::min(options.minTetQuality, geom.cells[affected[i]].tetQuality);
                       });
 
-    oldPos.resize(moved.size());
-    std::vector<double> scale(moved.size(), 1.0);
-    for (std::size_t i = 0; i < moved.size(); ++i)
+    // 1, halved maxHalvings times, then 0: exact in float, half the bytes of a double.
+    std::vector<float> scale(moved.size(), 1.0f);
+    if (inPlace)
     {
-        const label p = moved[i];
-        oldPos[i] = mesh.points[p];
-        geom.recordStart(p, oldPos[i]);
-        mesh.points[p] = target(i);
+        for (std::size_t i = 0; i < moved.size(); ++i)
+        {
+            const label p = moved[i];
+            geom.recordStart(p, mesh.points[p]);
+            std::swap(mesh.points[p], oldPos[i]);
+        }
     }
+    else
+    {
+        oldPos.resize(moved.size());
+        for (std::size_t i = 0; i < moved.size(); ++i)
+        {
+            const label p = moved[i];
+            oldPos[i] = mesh.points[p];
+            geom.recordStart(p, oldPos[i]);
+            mesh.points[p] = target(i);
+        }
+    }
+    // Targets of the points halved so far (by targetSlot, per moved index).
+    std::vector<label> targetSlot;
+    std::vector<Point> halvedTarget;
     geom.update(mesh, addr, moved);
 
     std::vector<label> toCheck = affected;
@@ -108,9 +127,17 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         for (label& k : changedPoints)
         {
             changed[k] = 0;
-            scale[k] = round < options.maxHalvings ? 0.5 * scale[k] : 0.0;
             const label v = moved[k];
-            mesh.points[v] = oldPos[k] + scale[k] * (target(k) - oldPos[k]);
+            if (scale[k] == 1.0f)
+            {
+                // Not halved before: the point is at its target.
+                if (targetSlot.empty()) targetSlot.assign(moved.size(), noLabel);
+                targetSlot[k] = static_cast<label>(halvedTarget.size());
+                halvedTarget.push_back(mesh.points[v]);
+            }
+            scale[k] = round < options.maxHalvings ? 0.5f * scale[k] : 0.0f;
+            const Point& t = halvedTarget[targetSlot[k]];
+            mesh.points[v] = oldPos[k] + double(scale[k]) * (t - oldPos[k]);
             k = v;
         }
         geom.update(mesh, addr, changedPoints);
@@ -133,9 +160,9 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     for (std::size_t k = 0; k < moved.size(); ++k)
     {
         const label p = moved[k];
-        if (scale[k] == 1.0)
+        if (scale[k] == 1.0f)
             ++res.nFull;
-        else if (scale[k] > 0.0)
+        else if (scale[k] > 0.0f)
             ++res.nPartial;
         else
         {
@@ -174,6 +201,8 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr,
                           const SafeMoveOptions& options, FittingGeometry& geom,
                           std::vector<label>* movedPoints, std::vector<Point>* oldPositions)
 {
+    std::vector<Point> ownOld;
+    std::vector<Point>& oldPos = oldPositions ? *oldPositions : ownOld;
     std::vector<label> ownMoved, slot;
     std::vector<label>& moved = movedPoints ? *movedPoints : ownMoved;
     moved.clear();
@@ -183,12 +212,19 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr,
         moved.push_back(points[i]);
         slot.push_back(static_cast<label>(i));
     }
-    std::vector<Point> ownOld;
-    std::vector<Point>& oldPos = oldPositions ? *oldPositions : ownOld;
     const SafeMoveResult res = moveMoved(
         mesh, addr, moved, [&](std::size_t k) -> const Point& { return trial[slot[k]]; }, options,
         geom, oldPos);
     for (std::size_t k = 0; k < moved.size(); ++k) trial[slot[k]] = mesh.points[moved[k]];
     return res;
+}
+
+SafeMoveResult moveSafelyInPlace(PolyMesh& mesh, const MeshAddressing& addr,
+                                 const std::vector<label>& points, std::vector<Point>& positions,
+                                 const SafeMoveOptions& options, FittingGeometry& geom)
+{
+    return moveMoved(
+        mesh, addr, points, [](std::size_t) -> Point { return Point::Zero(); }, options, geom,
+        positions, /*inPlace=*/true);
 }
 } // namespace pm

@@ -44,4 +44,11 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr,
                           const SafeMoveOptions& options, FittingGeometry& geom,
                           std::vector<label>* movedPoints = nullptr,
                           std::vector<Point>* oldPositions = nullptr);
+// The same for points (ascending) whose trial positions all differ from their own, with
+// one array for both: positions holds the trial positions on entry and the positions
+// before the call on return (mesh.points holds the accepted ones). For the smoother's
+// whole-mesh moves, where a second array of the moved points' size is the memory peak.
+SafeMoveResult moveSafelyInPlace(PolyMesh& mesh, const MeshAddressing& addr,
+                                 const std::vector<label>& points, std::vector<Point>& positions,
+                                 const SafeMoveOptions& options, FittingGeometry& geom);
 } // namespace pm

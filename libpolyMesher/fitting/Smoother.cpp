@@ -11,42 +11,48 @@ namespace pm
 {
 namespace
 {
-// Worst cos(non-orthogonality) over the faces of each of cells (boundary faces count
-// as 1); faces: the internal faces of those cells (ascending; empty: all internal
-// faces), whose cosines go to faceCos first, by index into faces; faceSlot: that index
-// per internal face (when faces is not empty).
-void cellWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+// Worst cos(non-orthogonality) over the internal faces of each of cells (1 for a cell
+// without one); faces: the internal faces of those cells (ascending; empty: all internal
+// faces, with cells all the cells); cellIn: per cell, whether it is in cells (empty with
+// all the cells). The faces go in chunks (cosines in parallel, then each one taken into
+// its cells' worst), so no per-face array of the mesh's size is held; the minimum does
+// not depend on the order the faces come in.
+void cellWorstCosines(const PolyMesh& mesh, const FittingGeometry& geom,
                       const std::vector<label>& cells, const std::vector<label>& faces,
-                      const std::vector<label>& faceSlot, std::vector<double>& faceCos,
+                      const std::vector<char>& cellIn, std::vector<double>& faceCos,
                       std::vector<double>& worst)
 {
     const label nI = mesh.nInternalFaces();
     const bool all = faces.empty();
     const std::size_t nFaces = all ? std::size_t(nI) : faces.size();
-    faceCos.resize(nFaces);
+    constexpr std::size_t chunk = std::size_t(1) << 16;
+    faceCos.resize(std::min(chunk, nFaces));
     worst.resize(mesh.nCells());
-    tbb::parallel_for(std::size_t(0), nFaces,
-                      [&](std::size_t i)
-                      {
-                          const label f = all ? static_cast<label>(i) : faces[i];
-                          const Vector& sf = geom.faceAreas[f];
-                          const Vector d = geom.cells[mesh.neighbour[f]].centre -
-                                           geom.cells[mesh.owner[f]].centre;
-                          faceCos[i] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
-                      });
-    tbb::parallel_for(std::size_t(0), cells.size(),
-                      [&](std::size_t i)
-                      {
-                          const label c = cells[i];
-                          double w = 1.0;
-                          for (label f : addr.cellFaces[c])
+    for (label c : cells) worst[c] = 1.0;
+    auto take = [&](label c, double cosine)
+    {
+        if (all || cellIn[c]) worst[c] = std::min(worst[c], cosine);
+    };
+    for (std::size_t i0 = 0; i0 < nFaces; i0 += chunk)
+    {
+        const std::size_t n = std::min(chunk, nFaces - i0);
+        auto faceAt = [&](std::size_t i) { return all ? static_cast<label>(i) : faces[i]; };
+        tbb::parallel_for(std::size_t(0), n,
+                          [&](std::size_t j)
                           {
-                              if (f >= nI) continue;
-                              const std::size_t k = all ? std::size_t(f) : std::size_t(faceSlot[f]);
-                              w = std::min(w, faceCos[k]);
-                          }
-                          worst[c] = w;
-                      });
+                              const label f = faceAt(i0 + j);
+                              const Vector& sf = geom.faceAreas[f];
+                              const Vector d = geom.cells[mesh.neighbour[f]].centre -
+                                               geom.cells[mesh.owner[f]].centre;
+                              faceCos[j] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+                          });
+        for (std::size_t j = 0; j < n; ++j)
+        {
+            const label f = faceAt(i0 + j);
+            take(mesh.owner[f], faceCos[j]);
+            take(mesh.neighbour[f], faceCos[j]);
+        }
+    }
 }
 
 double worstAroundPoint(const MeshAddressing& addr, const std::vector<double>& cellWorst, label p)
@@ -110,18 +116,20 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     const bool doBoundary = options.smoothBoundary && surface != nullptr;
     const double guardCos = std::cos(options.qualityGuardAngle * pi / 180.0);
     std::vector<double> worstBefore, worstAfter;
-    // Trial positions of the active points only (by index into active); the positions
-    // before the move are those SafeMove keeps of the points that moved.
+    // Trial positions of the points that move only (movers, ascending); SafeMove leaves
+    // their positions before the move in the same array (before, by index into movers).
     std::vector<Point> trial, before, undoTo;
-    std::vector<label> movedPoints, undoPoints;
-    std::vector<std::pair<std::size_t, Point>> boundaryAsked;
+    std::vector<label> movers, undoPoints;
+    std::vector<std::pair<std::size_t, Point>> boundaryAsked; // by index into movers
     std::vector<char> undo;
     // Points whose move the quality guard undid: their next proposal would mostly be
     // undone again, so they wait for the next call.
     std::vector<char> frozen(nP, 0);
-    // The points that may move and the cells around them, ascending.
+    // The points that may move (a band, ascending; every point when there is no band)
+    // and the cells around them, ascending.
+    const bool band = options.nBandLayers > 0;
     std::vector<label> active, activeCells;
-    if (options.nBandLayers > 0)
+    if (band)
     {
         active = bandPoints(mesh, addr,
                             options.bandSeeds.empty() ? addr.boundaryPoints : options.bandSeeds,
@@ -138,88 +146,104 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     }
     else
     {
-        active.resize(nP);
-        for (label p = 0; p < nP; ++p) active[p] = p;
         activeCells.resize(mesh.nCells());
         for (label c = 0; c < mesh.nCells(); ++c) activeCells[c] = c;
     }
+    const std::size_t nActive = band ? active.size() : std::size_t(nP);
+    auto activePoint = [&](std::size_t i) { return band ? active[i] : static_cast<label>(i); };
     std::vector<label> activeFaces; // empty: every internal face
-    std::vector<label> faceSlot;    // index into activeFaces per internal face
+    std::vector<char> cellIn;       // per cell, in activeCells (empty: all are)
     if (static_cast<label>(activeCells.size()) != mesh.nCells())
     {
-        faceSlot.assign(mesh.nInternalFaces(), noLabel);
+        std::vector<char> faceIn(mesh.nInternalFaces(), 0);
+        cellIn.assign(mesh.nCells(), 0);
         for (label c : activeCells)
         {
+            cellIn[c] = 1;
             for (label f : addr.cellFaces[c])
             {
-                if (f < mesh.nInternalFaces()) faceSlot[f] = 0;
+                if (f < mesh.nInternalFaces()) faceIn[f] = 1;
             }
         }
         for (label f = 0; f < mesh.nInternalFaces(); ++f)
         {
-            if (faceSlot[f] == noLabel) continue;
-            faceSlot[f] = static_cast<label>(activeFaces.size());
-            activeFaces.push_back(f);
+            if (faceIn[f]) activeFaces.push_back(f);
         }
     }
     std::vector<double> faceCos;
     const double minMove3 = options.minMove * options.minMove * options.minMove;
-    const std::size_t nActive = active.size();
-    trial.resize(nActive);
+    // Where point p would go from the current state (its own position if it stays).
+    auto proposal = [&](label p) -> Point
+    {
+        if ((!fixed.empty() && fixed[p]) || frozen[p]) return mesh.points[p];
+        if (addr.isBoundaryPoint[p])
+        {
+            if (!doBoundary) return mesh.points[p];
+            const auto nb = addr.boundaryPointPoints[p];
+            if (nb.empty()) return mesh.points[p];
+            Point avg = Point::Zero();
+            for (label q : nb) avg += mesh.points[q];
+            avg /= static_cast<double>(nb.size());
+            const Point moved = mesh.points[p] + options.relax * (avg - mesh.points[p]);
+            const NearestHit hit = surface->nearest(moved);
+            return hit.hit() ? hit.point : mesh.points[p];
+        }
+        const auto cells = addr.pointCells[p];
+        if (cells.empty()) return mesh.points[p];
+        Point avg = Point::Zero();
+        double volume = 0.0;
+        for (label c : cells)
+        {
+            avg += geom.cells[c].centre;
+            volume += std::abs(geom.cells[c].volume);
+        }
+        avg /= static_cast<double>(cells.size());
+        const Vector step = options.relax * (avg - mesh.points[p]);
+        // |step| < minMove h with h^3 the mean cell volume, cubed.
+        const double s2 = step.squaredNorm();
+        const double m3h3 = minMove3 * volume / cells.size();
+        if (s2 * s2 * s2 < m3h3 * m3h3) return mesh.points[p];
+        return mesh.points[p] + step;
+    };
+    // Proposals are made in parallel for a chunk of points at a time and only those that
+    // move are kept, so no position is held for the points that stay.
+    constexpr std::size_t chunk = std::size_t(1) << 16;
+    std::vector<Point> chunkTrial(std::min(chunk, nActive));
     for (int it = 0; it < options.nIterations; ++it)
     {
-        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceSlot, faceCos,
-                         worstBefore);
-        tbb::parallel_for(std::size_t(0), nActive,
-                          [&](std::size_t i)
-                          {
-                              const label p = active[i];
-                              trial[i] = mesh.points[p];
-                              if ((!fixed.empty() && fixed[p]) || frozen[p]) return;
-                              if (addr.isBoundaryPoint[p])
-                              {
-                                  if (!doBoundary) return;
-                                  const auto nb = addr.boundaryPointPoints[p];
-                                  if (nb.empty()) return;
-                                  Point avg = Point::Zero();
-                                  for (label q : nb) avg += mesh.points[q];
-                                  avg /= static_cast<double>(nb.size());
-                                  const Point moved =
-                                      mesh.points[p] + options.relax * (avg - mesh.points[p]);
-                                  const NearestHit hit = surface->nearest(moved);
-                                  if (hit.hit()) trial[i] = hit.point;
-                                  return;
-                              }
-                              const auto cells = addr.pointCells[p];
-                              if (cells.empty()) return;
-                              Point avg = Point::Zero();
-                              double volume = 0.0;
-                              for (label c : cells)
-                              {
-                                  avg += geom.cells[c].centre;
-                                  volume += std::abs(geom.cells[c].volume);
-                              }
-                              avg /= static_cast<double>(cells.size());
-                              const Vector step = options.relax * (avg - mesh.points[p]);
-                              // |step| < minMove h with h^3 the mean cell volume, cubed.
-                              const double s2 = step.squaredNorm();
-                              const double m3h3 = minMove3 * volume / cells.size();
-                              if (s2 * s2 * s2 < m3h3 * m3h3) return;
-                              trial[i] = mesh.points[p] + step;
-                          });
-        // The places on the surface asked for the boundary points (by index into active).
+        cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstBefore);
+        movers.clear();
+        // One buffer, reserved for every active point (only the pages the movers fill
+        // count): it holds the trial positions, then the positions before the move.
+        if (trial.capacity() < before.capacity()) trial.swap(before);
+        trial.reserve(nActive);
+        trial.clear();
+        for (std::size_t c0 = 0; c0 < nActive; c0 += chunk)
+        {
+            const std::size_t n = std::min(chunk, nActive - c0);
+            tbb::parallel_for(std::size_t(0), n,
+                              [&](std::size_t i)
+                              { chunkTrial[i] = proposal(activePoint(c0 + i)); });
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                const label p = activePoint(c0 + i);
+                if (chunkTrial[i] == mesh.points[p]) continue;
+                movers.push_back(p);
+                trial.push_back(chunkTrial[i]);
+            }
+        }
+        // The places on the surface asked for the boundary points (by index into movers).
         boundaryAsked.clear();
         if (doBoundary)
         {
-            for (std::size_t i = 0; i < nActive; ++i)
+            for (std::size_t k = 0; k < movers.size(); ++k)
             {
-                const label p = active[i];
-                if (addr.isBoundaryPoint[p] && trial[i] != mesh.points[p])
-                    boundaryAsked.emplace_back(i, trial[i]);
+                if (addr.isBoundaryPoint[movers[k]]) boundaryAsked.emplace_back(k, trial[k]);
             }
         }
-        SafeMoveResult mv =
-            moveSafely(mesh, addr, active, trial, options.safe, geom, &movedPoints, &before);
+        // On return trial holds the movers' positions before the move.
+        SafeMoveResult mv = moveSafelyInPlace(mesh, addr, movers, trial, options.safe, geom);
+        before.swap(trial);
         res.nRejected += mv.nReverted;
         // A boundary point SafeMove took only part of the way lies on the chord to its
         // place, off a curved surface or across an edge: back where it was, unless the
@@ -228,13 +252,10 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         {
             undoPoints.clear();
             undoTo.clear();
-            for (const auto& [i, asked] : boundaryAsked)
+            for (const auto& [k, asked] : boundaryAsked)
             {
-                const label p = active[i];
+                const label p = movers[k];
                 if (mesh.points[p] == asked) continue;
-                const std::size_t k = std::lower_bound(movedPoints.begin(), movedPoints.end(), p) -
-                                      movedPoints.begin();
-                if (k == movedPoints.size() || movedPoints[k] != p) continue;
                 if (mesh.points[p] == before[k]) continue;
                 if (surface->nearest(mesh.points[p]).distanceSqr <=
                     surface->nearest(before[k]).distanceSqr)
@@ -247,12 +268,12 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
 
         // Quality guard: undo moves that made the worst face around a point worse
         // than both its old worst and the guard angle (only a point that moved can).
-        cellWorstCosines(mesh, addr, geom, activeCells, activeFaces, faceSlot, faceCos, worstAfter);
-        undo.assign(movedPoints.size(), 0);
-        tbb::parallel_for(std::size_t(0), movedPoints.size(),
+        cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstAfter);
+        undo.assign(movers.size(), 0);
+        tbb::parallel_for(std::size_t(0), movers.size(),
                           [&](std::size_t k)
                           {
-                              const label p = movedPoints[k];
+                              const label p = movers[k];
                               if (mesh.points[p] == before[k]) return;
                               const double wb = worstAroundPoint(addr, worstBefore, p);
                               const double wa = worstAroundPoint(addr, worstAfter, p);
@@ -260,18 +281,18 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                           });
         undoPoints.clear();
         undoTo.clear();
-        for (std::size_t k = 0; k < movedPoints.size(); ++k)
+        for (std::size_t k = 0; k < movers.size(); ++k)
         {
             if (!undo[k]) continue;
-            undoPoints.push_back(movedPoints[k]);
+            undoPoints.push_back(movers[k]);
             undoTo.push_back(before[k]);
-            frozen[movedPoints[k]] = options.freezeUndone;
+            frozen[movers[k]] = options.freezeUndone;
         }
         const label nUndo = static_cast<label>(undoPoints.size());
         if (nUndo > 0) moveSafely(mesh, addr, undoPoints, undoTo, options.safe, geom);
         label nMoved = 0;
-        for (std::size_t k = 0; k < movedPoints.size(); ++k)
-            nMoved += mesh.points[movedPoints[k]] != before[k];
+        for (std::size_t k = 0; k < movers.size(); ++k)
+            nMoved += mesh.points[movers[k]] != before[k];
         res.nMoved += nMoved;
         res.nRejected += nUndo;
         if (nMoved == 0) break;

@@ -112,3 +112,74 @@ TEST(QualityGuard, JournalReferenceMatchesFullCopy)
     EXPECT_EQ(rs.nBlendedPoints, rd.nBlendedPoints);
     EXPECT_EQ(m.points, dense.points);
 }
+
+// The journal guard swaps the start positions into the mesh for a while: on return the
+// journal holds them again, so a second guard over it gives the same answer.
+TEST(QualityGuard, JournalIsUnchangedByTheGuard)
+{
+    PolyMesh m = test::hexBlock(5, 0.0, 1.0);
+    const MeshAddressing addr(m);
+    std::vector<label> movers;
+    std::vector<Point> trial;
+    for (label q = 0; q < m.nPoints(); ++q)
+    {
+        if ((m.points[q] - Point(0.4, 0.4, 0.4)).norm() < 0.25 && !addr.isBoundaryPoint[q])
+        {
+            movers.push_back(q);
+            trial.push_back(m.points[q] + Point(0.16, 0.15, 0.0));
+        }
+    }
+    ASSERT_GT(movers.size(), 1u);
+    QualityGuardOptions opt;
+    opt.maxSkewness = 0.3;
+    opt.maxNonOrtho = 20.0;
+    SafeMoveOptions safe;
+    safe.minTetQuality = 0.0;
+    FittingGeometry geom(m, addr);
+    PointJournal journal(m.nPoints());
+    {
+        const JournalScope recording(geom, journal);
+        moveSafely(m, addr, movers, trial, safe, geom);
+    }
+    const std::vector<label> points = journal.points;
+    const std::vector<Point> start = journal.start;
+    const QualityGuardResult r = guardQuality(m, addr, journal, opt, geom);
+    EXPECT_GT(r.nBadFacesBefore, 0);
+    EXPECT_EQ(journal.points, points);
+    EXPECT_EQ(journal.start, start);
+}
+
+// moveSafelyInPlace takes the trial positions and gives back the old ones in the same
+// array; the mesh it leaves is the one moveSafely leaves, bit for bit.
+TEST(SafeMove, InPlaceMatchesTheListForm)
+{
+    PolyMesh m = test::hexBlock(5, 0.0, 1.0);
+    const MeshAddressing addr(m);
+    std::vector<label> movers;
+    std::vector<Point> trial;
+    for (label q = 0; q < m.nPoints(); ++q)
+    {
+        if (addr.isBoundaryPoint[q]) continue;
+        movers.push_back(q);
+        // Large enough that some cells fold and some moves are halved or reverted.
+        trial.push_back(m.points[q] + Point(0.3 * ((q % 3) - 1), 0.2 * ((q % 5) - 2), 0.1));
+    }
+    const std::vector<Point> start = m.points;
+    PolyMesh listMesh = m;
+    FittingGeometry listGeom(listMesh, addr);
+    std::vector<Point> listTrial = trial;
+    std::vector<Point> listBefore;
+    const SafeMoveResult rl =
+        moveSafely(listMesh, addr, movers, listTrial, {}, listGeom, nullptr, &listBefore);
+    FittingGeometry geom(m, addr);
+    std::vector<Point> positions = trial;
+    const SafeMoveResult ri = moveSafelyInPlace(m, addr, movers, positions, {}, geom);
+    EXPECT_GT(rl.nPartial + rl.nReverted, 0);
+    EXPECT_EQ(ri.nFull, rl.nFull);
+    EXPECT_EQ(ri.nPartial, rl.nPartial);
+    EXPECT_EQ(ri.nReverted, rl.nReverted);
+    EXPECT_EQ(m.points, listMesh.points);
+    EXPECT_EQ(positions, listBefore);
+    for (std::size_t k = 0; k < movers.size(); ++k) EXPECT_EQ(positions[k], start[movers[k]]);
+    EXPECT_EQ(geom.faceCentres, listGeom.faceCentres);
+}
