@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <tbb/parallel_for.h>
 
@@ -185,7 +186,23 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     so.nBandLayers = options.nBandLayers;
     so.qualityGuardAngle = 90.0; // during attraction only validity matters
     const label nB = static_cast<label>(addr.boundaryPoints.size());
-    std::vector<Point> trial, stepStart;
+    std::vector<Point> trial;
+    // The guard's reference: where the points a step moves were when it started (a journal
+    // of those points, not a copy of every point).
+    std::optional<PointJournal> stepStart;
+    auto startStep = [&]()
+    {
+        if (!options.guardEachStep) return;
+        stepStart.emplace(mesh.nPoints());
+        geom.journals.push_back(&*stepStart);
+    };
+    auto guardStep = [&]()
+    {
+        if (!options.guardEachStep) return;
+        geom.journals.pop_back();
+        guardQuality(mesh, addr, *stepStart, options.stepGuard, geom);
+        stepStart.reset();
+    };
     // Boundary points that may move in this step: all in the first steps, then only
     // those still off the surface, with the cells around them.
     std::vector<char> moves(mesh.nPoints(), 1);
@@ -203,7 +220,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
         // Fraction of the remaining distance covered in this step: 1/n, 1/(n-1), ... 1.
         const double frac = step < options.nSteps ? 1.0 / (options.nSteps - step) : 1.0;
         clock.reset();
-        if (options.guardEachStep) stepStart = mesh.points;
+        startStep();
         trial = mesh.points;
         tbb::parallel_for(label(0), nB,
                           [&](label i)
@@ -224,7 +241,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
         if (so.nIterations > 0)
             smoothMesh(mesh, addr, fixed, so, so.smoothBoundary ? &surface : nullptr, geom);
         lap(tSmooth);
-        if (options.guardEachStep) guardQuality(mesh, addr, stepStart, options.stepGuard, geom);
+        guardStep();
         lap(tGuard);
         if (step >= options.nSteps - 1)
         {
@@ -252,10 +269,10 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
         so.smoothBoundary = false;
         so.nIterations = options.finalRelaxSteps * options.interiorIterationsPerStep;
         clock.reset();
-        if (options.guardEachStep) stepStart = mesh.points;
+        startStep();
         smoothMesh(mesh, addr, fixed, so, nullptr, geom);
         lap(tSmooth);
-        if (options.guardEachStep) guardQuality(mesh, addr, stepStart, options.stepGuard, geom);
+        guardStep();
         lap(tGuard);
     }
     ProjectionResult res = measureBoundaryDistance(mesh, addr, surface);
