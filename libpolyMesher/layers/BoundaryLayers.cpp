@@ -199,7 +199,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                       });
     // The input's internal faces: a face behind the layer may end up beyond the bound only
     // as far as it was beyond it already.
-    constexpr double maxSkewness = 3.5; // checkMesh fails above 4
+    const double maxSkewness = settings.maxSkewness;
     const double limitAngle =
         std::min(settings.maxNonOrthogonality, settings.targetNonOrthogonality);
     const double cosLimit = std::cos(limitAngle * pi / 180.0);

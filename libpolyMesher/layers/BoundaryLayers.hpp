@@ -44,6 +44,9 @@ struct BoundaryLayerSettings
     int maxShrinkRounds = 8;
     // Prisms, and the faces behind the layer, may not exceed this (meshQualitySettings).
     double maxNonOrthogonality = 65.0;
+    // Skewness bound for the prisms and the faces behind them (meshQualitySettings
+    // maxSkewness): the fitting's quality guard holds the mesh to it, so the layers do too.
+    double maxSkewness = 3.0;
     // The layers' own bound, when below the user's: the prisms' faces, and the faces the
     // layer changes behind it, may not exceed it (a face that was beyond it before gets no
     // worse), so the layers do not raise the maximum above this or the fitted mesh's own,

@@ -258,6 +258,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
             BoundaryLayerSettings layerSettings =
                 readBoundaryLayerSettings(*layerDict, mesh.patches);
             layerSettings.maxNonOrthogonality = qualityLimits.maxNonOrthogonality;
+            layerSettings.maxSkewness = qualityLimits.maxSkewness;
             if (layerSettings.any())
             {
                 BoundaryLayerStats layerStats;

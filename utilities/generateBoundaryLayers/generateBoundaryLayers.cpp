@@ -37,7 +37,9 @@ int main(int argc, char** argv)
             const pm::PolyMesh mesh = pm::readPolyMesh(polyMeshDir);
             pm::BoundaryLayerSettings settings =
                 pm::readBoundaryLayerSettings(*layerDict, mesh.patches);
-            settings.maxNonOrthogonality = pm::readMeshQualityLimits(meshDict).maxNonOrthogonality;
+            const pm::MeshQualityLimits limits = pm::readMeshQualityLimits(meshDict);
+            settings.maxNonOrthogonality = limits.maxNonOrthogonality;
+            settings.maxSkewness = limits.maxSkewness;
             for (std::size_t p = 0; p < mesh.patches.size(); ++p)
             {
                 pm::info() << "    patch " << mesh.patches[p].name << ": "
