@@ -12,7 +12,7 @@ TEST(MeshQualityLimits, DefaultsWithoutTheDictionary)
 {
     const MeshQualityLimits l =
         readMeshQualityLimits(Dictionary::parse("maxCellSize 1;", "meshDict"));
-    EXPECT_EQ(l.maxNonOrthogonality, 65.0);
+    EXPECT_EQ(l.maxNonOrthogonality, 60.0);
     EXPECT_EQ(l.maxSkewness, 3.0);
 }
 
