@@ -168,6 +168,7 @@ TEST(OctreeSettings, UnknownAndUnimplementedKeywordsAreWarnedAbout)
     CaseDir c;
     setInfoQuiet(true);
     const auto before = warningCount();
+    ::testing::internal::CaptureStderr();
     read(R"(
 surfaceFile "geom.stl";
 maxCellSize 1;
@@ -175,9 +176,18 @@ anisotropicSources { p { type plane; } }
 someTypo 3;
 boundaryLayers { nLayers 3; }
 localRefinement { wall { cellSize 0.5; cellSizee 2; } }
+objectRefinements { s { type sphere; centre (0 0 0); radius 1; cellSize 0.1; radiusTypo 2; } }
 )",
          c.dir);
-    // anisotropicSources, someTypo, cellSizee; boundaryLayers belongs to a later stage.
-    EXPECT_EQ(warningCount() - before, 3);
+    const std::string err = ::testing::internal::GetCapturedStderr();
+    // anisotropicSources, someTypo, cellSizee, radiusTypo; boundaryLayers belongs to a
+    // later stage.
+    EXPECT_EQ(warningCount() - before, 4) << err;
+    // Each warning names its keyword (and where it is), so the user can find it.
+    for (const char* k : {"'anisotropicSources'", "'someTypo'", "'cellSizee'", "'radiusTypo'"})
+        EXPECT_NE(err.find(k), std::string::npos) << k << " not named in:\n" << err;
+    EXPECT_NE(err.find("not implemented"), std::string::npos) << err;
+    EXPECT_NE(err.find("'someTypo' (meshDict:5)"), std::string::npos) << err;
+    EXPECT_EQ(err.find("boundaryLayers"), std::string::npos) << err;
     setInfoQuiet(false);
 }

@@ -5,9 +5,13 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <set>
 
 #include "core/Error.hpp"
 #include "core/Log.hpp"
@@ -492,4 +496,250 @@ TEST(Octree, VTKOfTheLeaves)
     std::getline(is, line);
     EXPECT_EQ(line, "# vtk DataFile Version 3.0");
     std::filesystem::remove(file);
+}
+
+namespace
+{
+// A unit box whose sides are 50 x 50 quads (0.02 apart), with the quads whose centre
+// lies in any of the given boxes removed: exact square holes, slots, holes across an
+// edge and on a corner.
+TriSurface boxWithHoles(const std::vector<BoundBox>& holes)
+{
+    const TriSurface full = makeBox(Point(0, 0, 0), Point(1, 1, 1), 50, "walls");
+    TriSurface s;
+    s.points = full.points;
+    s.patches = full.patches;
+    for (label t = 0; t < full.nTriangles(); ++t)
+    {
+        // The centre of the quad a triangle belongs to: the midpoint of its longest side.
+        const auto& f = full.triangles[t];
+        Point quadCentre = Point::Zero();
+        double longest = -1;
+        for (int k = 0; k < 3; ++k)
+        {
+            const Point& a = full.points[f[k]];
+            const Point& b = full.points[f[(k + 1) % 3]];
+            if ((b - a).norm() > longest)
+            {
+                longest = (b - a).norm();
+                quadCentre = 0.5 * (a + b);
+            }
+        }
+        bool inHole = false;
+        for (const BoundBox& h : holes) inHole = inHole || h.contains(quadCentre);
+        if (inHole) continue;
+        s.triangles.push_back(f);
+        s.trianglePatch.push_back(full.trianglePatch[t]);
+    }
+    return s;
+}
+
+// Per hole (connected set of open edges): the extent of its rim points along x, y, z.
+std::vector<Vector> holeExtents(const TriSurface& s)
+{
+    std::map<std::pair<label, label>, int> count;
+    for (const auto& f : s.triangles)
+        for (int k = 0; k < 3; ++k) ++count[std::minmax(f[k], f[(k + 1) % 3])];
+    std::map<label, label> parent;
+    std::function<label(label)> find = [&](label a)
+    { return parent[a] == a ? a : parent[a] = find(parent[a]); };
+    for (const auto& [e, n] : count)
+    {
+        if (n != 1) continue;
+        parent.try_emplace(e.first, e.first);
+        parent.try_emplace(e.second, e.second);
+        parent[find(e.first)] = find(e.second);
+    }
+    std::map<label, BoundBox> boxes;
+    for (const auto& [p, unused] : parent) boxes[find(p)].add(s.points[p]);
+    std::vector<Vector> out;
+    for (const auto& [root, b] : boxes) out.push_back(b.span());
+    return out;
+}
+} // namespace
+
+// Issue 4: "a closed surface with holes up to 0.4 times the local cell size still gives
+// one sealed region with no cells outside". Square holes exactly 0.4 h wide (h = the
+// leaf size at the holes, boundaryCellSize) at every offset against the leaf grid that
+// the 0.02 surface spacing allows, a 0.4 h x 4 h slot, a hole across an edge and one on
+// a corner; with and without automatic refinement (minCellSize).
+TEST(Octree, HolesOfFourTenthsOfTheLocalCellSizeStaySealed)
+{
+    Quiet q;
+    const double h = 0.1, w = 0.4 * h;
+    std::vector<BoundBox> holes;
+    // xMax side: 0.4 h squares whose lower corner is at 0, 0.02, ..., 0.08 past a multiple of h.
+    for (int k = 0; k < 5; ++k)
+    {
+        const double y = 0.1 + 0.18 * k, z = 0.1 + 0.02 * k + 0.1 * (k % 3);
+        holes.push_back({Point(0.99, y, z), Point(1.01, y + w, z + w)});
+    }
+    // yMin side: a slot 0.4 h wide and 4 h long.
+    holes.push_back({Point(0.3, -0.01, 0.2), Point(0.3 + w, 0.01, 0.6)});
+    // Across the edge x = 0, z = 1 (one quad on each side) and on the corner (0, 1, 0).
+    holes.push_back({Point(-0.01, 0.5, 0.98), Point(0.02, 0.5 + w, 1.01)});
+    holes.push_back({Point(-0.01, 0.98, -0.01), Point(0.02, 1.01, 0.02)});
+    const TriSurface s = boxWithHoles(holes);
+    const auto extents = holeExtents(s);
+    ASSERT_EQ(extents.size(), holes.size());
+    for (const Vector& e : extents)
+    {
+        // Each hole is at most 0.4 h wide (its second-largest extent: the slot is
+        // long), the squares and the slot exactly that.
+        const Vector sorted = [&]
+        {
+            Vector v = e;
+            std::sort(v.data(), v.data() + 3);
+            return v;
+        }();
+        ASSERT_LE(sorted[1], w + 1e-12) << e.transpose();
+        ASSERT_GE(sorted[1], 0.5 * w - 1e-12) << e.transpose();
+    }
+
+    for (const bool automatic : {false, true})
+    {
+        SCOPED_TRACE(automatic ? "automatic refinement" : "boundaryCellSize only");
+        OctreeSettings st = basicSettings(0.2);
+        st.boundaryCellSize = h;
+        if (automatic)
+        {
+            st.minCellSize = h / 4;
+            st.automatic.curvature = st.automatic.proximity = true;
+            st.automatic.minCellSize = h / 4;
+        }
+        Octree t(s, st);
+        ASSERT_NO_THROW(t.build()) << "a hole leaked";
+        // The local cell size at the holes is h: every leaf touching a rim triangle is h.
+        std::set<label> rim;
+        {
+            std::map<std::pair<label, label>, std::vector<label>> edgeTris;
+            for (label f = 0; f < s.nTriangles(); ++f)
+                for (int k = 0; k < 3; ++k)
+                    edgeTris[std::minmax(s.triangles[f][k], s.triangles[f][(k + 1) % 3])].push_back(
+                        f);
+            for (const auto& [e, tris] : edgeTris)
+                if (tris.size() == 1) rim.insert(tris[0]);
+        }
+        label rimLeaves = 0;
+        for (label a = 0; a < t.nLeaves(); ++a)
+        {
+            if (!t.isWall(a)) continue;
+            for (label tri : t.wallTriangles(a))
+                if (rim.count(tri))
+                {
+                    ++rimLeaves;
+                    ASSERT_NEAR(t.leafSize(t.coords()[a].level), h, 1e-12) << "leaf " << a;
+                    break;
+                }
+        }
+        EXPECT_GT(rimLeaves, 8);
+        // One sealed region: every inside leaf is inside the box, no kept leaf lies
+        // wholly outside it, and the inside leaves are face-connected.
+        const OctreeLeaves kept = t.keptLeaves();
+        const BoundBox unit(Point(0, 0, 0), Point(1, 1, 1));
+        std::vector<BoundBox> inside;
+        for (label a = 0; a < kept.size(); ++a)
+        {
+            const BoundBox b = kept.leafBox(kept.leaves[a]);
+            ASSERT_TRUE(b.inflated(-1e-9).overlaps(unit)) << "kept leaf outside the box";
+            if (kept.status[a] != LeafStatus::inside) continue;
+            ASSERT_TRUE(unit.contains(b.min) && unit.contains(b.max))
+                << "inside leaf leaves the box";
+            inside.push_back(b);
+        }
+        ASSERT_GT(inside.size(), 50u);
+        std::vector<int> seen(inside.size(), 0);
+        std::vector<std::size_t> stack{0};
+        seen[0] = 1;
+        std::size_t reached = 1;
+        const double tol = 1e-9;
+        while (!stack.empty())
+        {
+            const std::size_t a = stack.back();
+            stack.pop_back();
+            for (std::size_t b = 0; b < inside.size(); ++b)
+            {
+                if (seen[b]) continue;
+                // Sharing a face: overlapping in two directions, touching in the third.
+                const BoundBox& p = inside[a];
+                const BoundBox& r = inside[b];
+                int overlapping = 0, touching = 0;
+                for (int d = 0; d < 3; ++d)
+                {
+                    const double lo = std::max(p.min[d], r.min[d]),
+                                 hi = std::min(p.max[d], r.max[d]);
+                    overlapping += hi > lo + tol;
+                    touching += std::abs(hi - lo) <= tol;
+                }
+                if (overlapping == 2 && touching == 1)
+                {
+                    seen[b] = 1;
+                    ++reached;
+                    stack.push_back(b);
+                }
+            }
+        }
+        EXPECT_EQ(reached, inside.size()) << "the inside is not one region";
+        // The kept region covers the box.
+        double vol = 0;
+        for (const auto& c : kept.leaves) vol += std::pow(kept.leafSize(c.level), 3);
+        EXPECT_GE(vol, 1.0 - 1e-9);
+    }
+}
+
+// objectRefinements of the types the other tests do not size (sphere, cone, cylinder)
+// and surfaceMeshRefinement (leaves touching the other surface get its cellSize).
+TEST(Octree, SphereConeCylinderAndRefinementSurfaceGetTheirSizes)
+{
+    Quiet q;
+    const TriSurface box = makeBox(Point(-1, -1, -1), Point(1, 1, 1), 2, "walls");
+    OctreeSettings s = basicSettings(0.5);
+    ObjectRefinement sp;
+    sp.name = "ball";
+    sp.type = ObjectRefinement::Type::sphere;
+    sp.centre = Point(-0.5, -0.5, -0.5);
+    sp.radius = 0.2;
+    sp.size.cellSize = 0.07;
+    s.objects.push_back(sp);
+    ObjectRefinement cone;
+    cone.name = "cone";
+    cone.type = ObjectRefinement::Type::cone;
+    cone.p0 = Point(0.5, -0.8, -0.5);
+    cone.p1 = Point(0.5, 0.8, -0.5);
+    cone.radius0 = 0.25;
+    cone.radius1 = 0.02;
+    cone.size.cellSize = 0.07;
+    s.objects.push_back(cone);
+    ObjectRefinement cyl = cone;
+    cyl.name = "cylinder";
+    cyl.p0 = Point(-0.8, 0.5, 0.5);
+    cyl.p1 = Point(0.8, 0.5, 0.5);
+    cyl.radius0 = cyl.radius1 = 0.1;
+    cyl.size = {};
+    cyl.size.additionalLevels = 2;
+    s.objects.push_back(cyl);
+    FileRefinement fr;
+    fr.name = "inner";
+    fr.file = "memory";
+    fr.size.cellSize = 0.035;
+    s.surfaceRefinement.push_back(fr);
+    RefinementGeometry extra;
+    extra.surfaces.push_back(makeSphere(Point(0.4, -0.3, 0.45), 0.15, 3, "inner"));
+    Octree t(box, s, extra);
+    t.build();
+    auto sizeAt = [&](const Point& p) { return t.leafSize(t.coords()[t.findLeaf(p)].level); };
+    for (const Point& p :
+         {Point(-0.5, -0.5, -0.5), Point(-0.35, -0.6, -0.45), Point(-0.5, -0.5, -0.69)})
+        EXPECT_LE(sizeAt(p), 0.07) << p.transpose();
+    // Along the cone's axis and near its wide end's rim; the narrow end is thin.
+    for (double y = -0.75; y < 0.75; y += 0.1) EXPECT_LE(sizeAt(Point(0.5, y, -0.5)), 0.07) << y;
+    EXPECT_LE(sizeAt(Point(0.5, -0.75, -0.5 + 0.22)), 0.07);
+    const double twoLevels = t.leafSize(t.globalLevel() + 2);
+    for (double x = -0.75; x < 0.75; x += 0.1)
+        EXPECT_LE(sizeAt(Point(x, 0.5, 0.5)), twoLevels * (1 + 1e-12)) << x;
+    for (const Point& p : extra.surfaces[0].points) EXPECT_LE(sizeAt(p), 0.035) << p.transpose();
+    // Far from every source the leaves stay at maxCellSize.
+    EXPECT_GT(sizeAt(Point(-0.5, 0.5, -0.5)), 0.07);
+    EXPECT_GT(sizeAt(Point(0.4, -0.3, 0.45)), 0.035); // inside the refinement surface, untouched
+    EXPECT_LE(worstLevelJumpByProbing(t), 1);
 }
