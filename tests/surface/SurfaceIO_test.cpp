@@ -116,6 +116,26 @@ TEST(SurfaceIO, roundTripEveryFormat)
     EXPECT_EQ(back.patches[0].name, "cubeBinary");
 }
 
+TEST(SurfaceIO, gzipBinaryStlAndUncompressedNameReadTheSame)
+{
+    // OpenFOAM ships binary STL compressed too; the reader inflates by magic bytes.
+    const TriSurface cube = test::makeCube(Point(0, 0, 0), Point(1, 2, 3), 2);
+    const fs::path gz = tmpDir() / "binCube.stl.gz", plain = tmpDir() / "binCube.stl";
+    writeSurface(gz, cube, {.binary = true});
+    writeSurface(plain, cube, {.binary = true});
+    const std::string raw = readFileBytes(gz);
+    EXPECT_EQ(raw, formatStlBinary(cube));
+    std::ifstream in(gz, std::ios::binary);
+    const int b0 = in.get(), b1 = in.get();
+    EXPECT_EQ(b0, 0x1f); // really compressed on disk
+    EXPECT_EQ(b1, 0x8b);
+    const TriSurface a = readSurface(gz), b = readSurface(plain);
+    expectSameSurface(a, b);
+    ASSERT_EQ(a.nPatches(), 1);
+    EXPECT_EQ(a.patches[0].name, "binCube"); // named after the file, .stl.gz stripped
+    EXPECT_EQ(a.nTriangles(), cube.nTriangles());
+}
+
 TEST(SurfaceIO, binaryStlStartingWithSolid)
 {
     TriSurface s = test::makeCube(Point(0, 0, 0), Point(1, 1, 1));

@@ -88,6 +88,7 @@ void compareNearest(const TriSurface& s, int nQueries, unsigned seed)
         ASSERT_TRUE(fast.hit());
         ASSERT_EQ(fast.distanceSqr, slow.distanceSqr) << "query " << q;
         ASSERT_EQ(fast.triangle, slow.triangle) << "query " << q;
+        ASSERT_EQ(fast.point, slow.point) << "query " << q;
         ASSERT_EQ(fast.patch, s.trianglePatch[fast.triangle]);
         // With a search radius below the distance: no hit.
         const NearestHit none = search.nearest(p, 0.25 * slow.distanceSqr);
