@@ -369,3 +369,114 @@ TEST(SurfaceIntegration, compressedTutorialSurfacesAgreeWithOpenFoam)
     }
     if (tested == 0) GTEST_SKIP() << "OpenFOAM tutorials absent";
 }
+
+// Issue 3: the feature angle comes from -angle, else featureAngle in system/meshDict,
+// else 45 degrees; the utility prints feature edges, chains and corners, and they are
+// the library's at that angle.
+TEST(SurfaceIntegration, surfaceFeatureEdgesTakesTheAngleFromOptionThenMeshDict)
+{
+    const fs::path tool = fs::path(PM_BIN_DIR) / "surfaceFeatureEdges";
+    if (!fs::exists(tool)) GTEST_SKIP() << "surfaceFeatureEdges not built";
+    const fs::path file = casesDir() / "elbow_90degree" / "elbow_90degree.stl";
+    if (!fs::exists(file)) GTEST_SKIP() << "shared cases absent";
+    const TriSurface s = readSurface(file);
+    auto expected = [&](double angle)
+    {
+        FeatureEdgeOptions o;
+        o.featureAngle = angle;
+        return findFeatureEdges(s, o);
+    };
+    auto runWith = [&](const std::string& dictExtra, const std::string& options)
+    {
+        const fs::path dir = scratch("angle");
+        fs::create_directories(dir / "system");
+        std::ofstream(dir / "system" / "meshDict")
+            << "FoamFile { version 2.0; format ascii; class dictionary; object meshDict; }\n"
+            << "surfaceFile \"" << file.string() << "\";\nmaxCellSize 5;\n"
+            << dictExtra;
+        int status = 0;
+        const std::string log =
+            run("cd " + dir.string() + " && " + tool.string() + options, &status);
+        EXPECT_EQ(status, 0) << log;
+        EXPECT_TRUE(fs::exists(dir / "constant" / "triSurface" / "elbow_90degree.eMesh"));
+        return log;
+    };
+    auto expectCounts = [&](const std::string& log, const FeatureEdges& f)
+    {
+        EXPECT_EQ(grabNumber(log, R"(feature edges : (\d+))"), f.nEdges()) << log;
+        EXPECT_EQ(grabNumber(log, R"(chains        : (\d+))"), (long long)f.chains.size()) << log;
+        EXPECT_EQ(grabNumber(log, R"(corners       : (\d+))"), (long long)f.corners.size()) << log;
+    };
+    const FeatureEdges f10 = expected(10), f45 = expected(45), f60 = expected(60);
+    // Otherwise the test could not tell the angles apart.
+    ASSERT_NE(f10.nEdges(), f45.nEdges());
+    ASSERT_NE(f10.nEdges(), f60.nEdges());
+    std::string log = runWith("", "");
+    EXPECT_NE(log.find("Feature angle 45 deg (includedAngle 135)"), std::string::npos) << log;
+    expectCounts(log, f45);
+    log = runWith("featureAngle 10;\n", "");
+    EXPECT_NE(log.find("Feature angle 10 deg (includedAngle 170)"), std::string::npos) << log;
+    expectCounts(log, f10);
+    log = runWith("featureAngle 10;\n", " -angle 60");
+    EXPECT_NE(log.find("Feature angle 60 deg (includedAngle 120)"), std::string::npos) << log;
+    expectCounts(log, f60);
+    std::printf("    elbow_90degree feature edges at 10/45/60 degrees: %d / %d / %d\n",
+                f10.nEdges(), f45.nEdges(), f60.nEdges());
+}
+
+// Issue 3: the surfaceCheck utility and surfaceFeatureEdges -check print the same
+// report, and its figures are OpenFOAM surfaceCheck's on the same file.
+TEST(SurfaceIntegration, surfaceCheckUtilityReportAgreesWithOpenFoam)
+{
+    if (!haveOpenFoam("surfaceCheck")) GTEST_SKIP() << "OpenFOAM's surfaceCheck is not installed";
+    const fs::path ours = fs::path(PM_BIN_DIR) / "surfaceCheck";
+    const fs::path features = fs::path(PM_BIN_DIR) / "surfaceFeatureEdges";
+    if (!fs::exists(ours) || !fs::exists(features)) GTEST_SKIP() << "utilities not built";
+    const auto files = sharedStls();
+    if (files.empty()) GTEST_SKIP() << "shared cases absent";
+    for (const fs::path& file : {files.front(), files.back()})
+    {
+        SCOPED_TRACE(file.string());
+        const fs::path dir = scratch("checkUtility");
+        int status = 0;
+        const std::string theirs =
+            run("cd " + dir.string() + " && " + openFoamEnv +
+                    "/usr/bin/surfaceCheck -outputThreshold 0 " + file.string(),
+                &status);
+        ASSERT_EQ(status, 0) << theirs;
+        const std::string log = run(ours.string() + " " + file.string(), &status);
+        ASSERT_EQ(status, 0) << log;
+        EXPECT_EQ(grabNumber(log, R"(Triangles\s*:\s*(\d+) in)"),
+                  grabNumber(theirs, R"(Triangles\s*:\s*(\d+))"));
+        EXPECT_EQ(grabNumber(log, R"(Points\s*:\s*(\d+))"),
+                  grabNumber(theirs, R"(Vertices\s*:\s*(\d+))"));
+        EXPECT_EQ(grabNumber(log, R"(in (\d+) patch)"), grabNumber(theirs, R"(in (\d+) region)"));
+        EXPECT_EQ(grabNumber(log, R"(open edges \(one triangle\)\s*:\s*(\d+))"),
+                  grabNumber(theirs, R"(connected to one face\s*:\s*(\d+))", 0));
+        EXPECT_EQ(grabNumber(log, R"(non-manifold edges \(> 2 triangles\)\s*:\s*(\d+))"),
+                  grabNumber(theirs, R"(connected to >2 faces\s*:\s*(\d+))", 0));
+        EXPECT_EQ(grabNumber(log, R"(connected parts\s*:\s*(\d+))"),
+                  grabNumber(theirs, R"(Number of unconnected parts\s*:\s*(\d+))"));
+        EXPECT_EQ(grabNumber(log, R"(illegal \(OpenFOAM's definition\)\s*:\s*(\d+))"),
+                  grabNumber(theirs, R"(Surface has (\d+) illegal triangles)", 0));
+        EXPECT_GE(grabNumber(log, R"(self-intersecting pairs\s*:\s*(\d+))"), 0) << log;
+
+        // surfaceFeatureEdges -check: the same report, from "Statistics:" to the verdict.
+        fs::create_directories(dir / "system");
+        std::ofstream(dir / "system" / "meshDict")
+            << "FoamFile { version 2.0; format ascii; class dictionary; object meshDict; }\n"
+            << "surfaceFile \"" << file.string() << "\";\nmaxCellSize 1;\n";
+        const std::string withCheck =
+            run("cd " + dir.string() + " && " + features.string() + " -check", &status);
+        ASSERT_EQ(status, 0) << withCheck;
+        auto report = [](const std::string& text)
+        {
+            const size_t a = text.find("Statistics:");
+            const size_t b = text.find("Surface is ", a);
+            if (a == std::string::npos || b == std::string::npos) return std::string();
+            return text.substr(a, text.find('\n', b) - a);
+        };
+        EXPECT_FALSE(report(log).empty()) << log;
+        EXPECT_EQ(report(log), report(withCheck));
+    }
+}
