@@ -1,6 +1,10 @@
-// octreeMesh on every shared case, its meshDict as given: it must finish, and
-// OpenFOAM's own checkMesh must say "Mesh OK." on the tetrahedral template it writes.
-// The cases are read-only, so each runs in a temporary copy (surface files linked).
+// octreeMesh on every shared case, its meshDict as given: it must finish, print the
+// figures issue 4 asks for (leaves per level, kept leaves, tetrahedra, points, dihedral
+// angles, time per step, peak memory; the counts agree with checkMesh's), and OpenFOAM's
+// own checkMesh must say "Mesh OK." on the tetrahedral template it writes. Also: the
+// same polyMesh bytes with 1 and 2 threads, bad settings stopping before the surface is
+// read, unknown keywords warned about by name. The cases are read-only, so each runs in
+// a temporary copy (surface files linked).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -8,6 +12,11 @@
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
+
+#include "IntegrationHelpers.hpp"
+#include "core/Log.hpp"
+#include "surface/SurfaceIO.hpp"
+#include "surface/SurfacePrimitives.hpp"
 
 namespace fs = std::filesystem;
 
@@ -85,13 +94,35 @@ TEST_P(OctreeMeshCase, FinishesAndOpenFoamCheckMeshSaysOK)
         run((binDir / "octreeMesh").string() + " -case " + dir.string(), dir / "log.octreeMesh");
     ASSERT_EQ(rc, 0) << slurp(dir / "log.octreeMesh");
     const std::string log = slurp(dir / "log.octreeMesh");
-    EXPECT_NE(log.find("tetrahedra"), std::string::npos) << log;
+    using pm::itest::figure;
+    // Leaves per level: the table header and at least one row "level size leaves kept".
+    EXPECT_NE(log.find("level   cell size      leaves        kept"), std::string::npos) << log;
+    EXPECT_GT(figure(log, R"(\n    \d+\t[0-9.e+-]+\t(\d+)\t\d+\n)"), 0) << log;
+    const double kept = figure(log, R"(kept leaves (\d+) of \d+; octree [0-9.e+-]+ s)");
+    EXPECT_GT(kept, 0) << log;
+    const double nTets = figure(log, R"(Tetrahedral template: (\d+) tetrahedra)");
+    const double nPoints = figure(log, R"(Tetrahedral template: \d+ tetrahedra, (\d+) points in)");
+    const double minDihedral = figure(log, R"(dihedral angles min ([0-9.e+-]+) max)");
+    const double maxDihedral = figure(log, R"(dihedral angles min [0-9.e+-]+ max ([0-9.e+-]+))");
+    EXPECT_GT(minDihedral, 0.0) << log;
+    EXPECT_LT(minDihedral, maxDihedral) << log;
+    EXPECT_LT(maxDihedral, 180.0) << log;
+    // Time per step and peak memory.
+    EXPECT_GE(figure(log, R"(points in ([0-9.e+-]+) s \()"), 0.0) << log;
+    EXPECT_GE(figure(log, R"(\(polyMesh ([0-9.e+-]+) s, write [0-9.e+-]+ s\))"), 0.0) << log;
+    EXPECT_GT(figure(log, R"(peak memory ([0-9.]+) [KMG]iB \(([0-9.e+-]+) bytes per tetrahedron)"),
+              0.0)
+        << log;
     const int rcCheck =
         run("env WM_PROJECT_DIR=/usr/share/openfoam /usr/bin/checkMesh -case " + dir.string(),
             dir / "log.checkMesh");
     const std::string check = slurp(dir / "log.checkMesh");
     EXPECT_EQ(rcCheck, 0) << check;
     EXPECT_NE(check.find("Mesh OK."), std::string::npos) << check;
+    // What octreeMesh says it wrote is what checkMesh read: one cell per tetrahedron.
+    EXPECT_EQ(figure(check, R"(\n\s*cells:\s*(\d+))"), nTets) << check;
+    EXPECT_EQ(figure(check, R"(\n\s*points:\s*(\d+))"), nPoints) << check;
+    EXPECT_EQ(figure(check, R"(\n\s*tetrahedra:\s*(\d+))"), nTets) << check;
     if (!HasFailure()) fs::remove_all(dir);
 }
 
@@ -117,4 +148,132 @@ TEST(OctreeMesh, BadMeshDictStopsBeforeAnyWork)
     EXPECT_NE(log.find("maxCellSize"), std::string::npos) << log;
     EXPECT_FALSE(fs::exists(dir / "constant" / "polyMesh"));
     fs::remove_all(dir);
+}
+
+// Issue 4: "the output is identical with 1 and 2 threads", end to end: the polyMesh
+// octreeMesh writes, byte for byte, on shared cases with localRefinement by patch and
+// by subset (sBend, socket) and with automatic refinement (cutCube has minCellSize).
+TEST(OctreeMesh, SamePolyMeshWithOneAndTwoThreads)
+{
+    for (const char* name : {"sBendOctree", "socketOctree", "cutCubeOctree"})
+    {
+        SCOPED_TRACE(name);
+        const fs::path src = casesDir / name;
+        if (!fs::exists(src / "system" / "meshDict")) GTEST_SKIP() << src << " is not there";
+        const fs::path one = copyCase(src);
+        const fs::path two = one.string() + "_2";
+        fs::remove_all(two);
+        fs::rename(one, two);
+        const fs::path first = copyCase(src);
+        ASSERT_EQ(run((binDir / "octreeMesh").string() + " -threads 1 -case " + first.string(),
+                      first / "log"),
+                  0)
+            << slurp(first / "log");
+        ASSERT_EQ(run((binDir / "octreeMesh").string() + " -threads 2 -case " + two.string(),
+                      two / "log"),
+                  0)
+            << slurp(two / "log");
+        const std::string a = pm::itest::polyMeshBytes(first), b = pm::itest::polyMeshBytes(two);
+        EXPECT_GT(a.size(), 1000u);
+        EXPECT_TRUE(a == b) << "polyMesh differs between 1 and 2 threads";
+        if (!HasFailure())
+        {
+            fs::remove_all(first);
+            fs::remove_all(two);
+        }
+    }
+}
+
+namespace
+{
+// A case with a small closed box surface and the given meshDict body.
+fs::path boxCase(const std::string& name, const std::string& dictBody)
+{
+    const fs::path dir =
+        fs::temp_directory_path() / ("pm_octreeMesh_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "system");
+    pm::setInfoQuiet(true);
+    pm::writeSurface(dir / "box.stl",
+                     pm::makeBox(pm::Point(0, 0, 0), pm::Point(1, 1, 1), 2, "walls"));
+    pm::setInfoQuiet(false);
+    std::ofstream(dir / "system" / "meshDict")
+        << "FoamFile { version 2.0; format ascii; class dictionary; object meshDict; }\n"
+        << dictBody;
+    return dir;
+}
+} // namespace
+
+// Issue 4: bad settings stop with a clear error before any work. Each meshDict has one
+// mistake; octreeMesh must exit non-zero, name the keyword (and the meshDict), not read
+// the surface ("Read <file>: ..." is its first line of work) and write no polyMesh.
+TEST(OctreeMesh, EachBadSettingStopsBeforeTheSurfaceIsRead)
+{
+    struct Bad
+    {
+        const char* name;
+        std::string dict;
+        std::vector<std::string> expected;
+    };
+    const std::vector<Bad> cases = {
+        {"noMax", "surfaceFile \"box.stl\";\n", {"maxCellSize"}},
+        {"zeroMax",
+         "surfaceFile \"box.stl\";\nmaxCellSize 0;\n",
+         {"maxCellSize", "positive", "line 3"}},
+        {"negativeMax",
+         "surfaceFile \"box.stl\";\nmaxCellSize -0.5;\n",
+         {"maxCellSize", "positive", "line 3"}},
+        {"minAboveMax",
+         "surfaceFile \"box.stl\";\nmaxCellSize 0.2;\nminCellSize 0.5;\n",
+         {"minCellSize", "larger than maxCellSize", "line 4"}},
+        {"negativeRadius",
+         "surfaceFile \"box.stl\";\nmaxCellSize 0.2;\nobjectRefinements\n{\n    ball\n    {\n"
+         "        type sphere;\n        centre (0.5 0.5 0.5);\n        radius -0.1;\n"
+         "        cellSize 0.05;\n    }\n}\n",
+         {"radius", "ball", "line 10"}},
+        {"negativeConeRadius",
+         "surfaceFile \"box.stl\";\nmaxCellSize 0.2;\nobjectRefinements { c { type cone; "
+         "p0 (0 0 0); p1 (1 0 0); radius0 0.1; radius1 -0.1; cellSize 0.05; } }\n",
+         {"radius1", "line 4"}},
+        {"missingSurface",
+         "surfaceFile \"nothere.stl\";\nmaxCellSize 0.2;\n",
+         {"nothere.stl", "does not exist", "line 2"}},
+    };
+    for (const Bad& c : cases)
+    {
+        SCOPED_TRACE(c.name);
+        const fs::path dir = boxCase(std::string("bad_") + c.name, c.dict);
+        const int rc =
+            run((binDir / "octreeMesh").string() + " -case " + dir.string(), dir / "log");
+        const std::string log = slurp(dir / "log");
+        EXPECT_NE(rc, 0) << log;
+        EXPECT_NE(log.find("From file: " + (dir / "system" / "meshDict").string()),
+                  std::string::npos)
+            << log;
+        for (const std::string& e : c.expected)
+            EXPECT_NE(log.find(e), std::string::npos) << e << " in\n" << log;
+        EXPECT_EQ(log.find("Read "), std::string::npos) << "work started:\n" << log;
+        EXPECT_FALSE(fs::exists(dir / "constant" / "polyMesh"));
+        if (!HasFailure()) fs::remove_all(dir);
+    }
+}
+
+// Issue 4: unimplemented or unknown meshDict keywords are warned about by name, never
+// ignored silently; the run goes on.
+TEST(OctreeMesh, UnknownKeywordsAreWarnedAboutByName)
+{
+    const fs::path dir =
+        boxCase("unknown", "surfaceFile \"box.stl\";\nmaxCellSize 0.25;\n"
+                           "maxCelSize 0.1;\nanisotropicSources { }\n"
+                           "localRefinement { walls { cellSize 0.125; thickness 1; } }\n");
+    const int rc =
+        run((binDir / "octreeMesh").string() + " -noTemplate -case " + dir.string(), dir / "log");
+    const std::string log = slurp(dir / "log");
+    ASSERT_EQ(rc, 0) << log;
+    EXPECT_NE(log.find("Warning : unknown meshDict keyword 'maxCelSize' ("), std::string::npos)
+        << log;
+    EXPECT_NE(log.find("'anisotropicSources'"), std::string::npos) << log;
+    EXPECT_NE(log.find("not implemented"), std::string::npos) << log;
+    EXPECT_NE(log.find("unknown keyword 'thickness'"), std::string::npos) << log;
+    if (!HasFailure()) fs::remove_all(dir);
 }
