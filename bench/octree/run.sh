@@ -1,11 +1,11 @@
 #!/bin/sh
 # Builds bench/octree/octreeBench against a build tree's module archives and runs it on
-# the largest shared case (or the cases given). Usage: run.sh [buildDir] [case...]
+# the largest shared case, sawOctree (or the cases given). Usage: run.sh [buildDir] [case...]
 set -e
 src=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:-$src/build}
 [ $# -gt 0 ] && shift
-cases=${*:-/work/shared/cases/asmoOctree}
+cases=${*:-/work/shared/cases/sawOctree}
 lib=$build/lib
 tmpl=""
 [ -f "$lib/libpm_template.a" ] && tmpl="-DPM_BENCH_TEMPLATE $lib/libpm_template.a $lib/libpm_mesh.a"
