@@ -2,6 +2,7 @@
 // brute force over every triangle, on the largest surface in ../shared/cases (or the
 // file given). Queries: points near the surface (what the octree and the fitting ask)
 // and points spread over the bounding box.
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -20,20 +21,29 @@ namespace fs = std::filesystem;
 
 namespace
 {
+// The shared surface with the most triangles (file size would pick ascii STL over
+// more triangles in a compact format).
 fs::path largestSharedSurface()
 {
     fs::path best;
-    std::uintmax_t size = 0;
+    label most = -1;
     const fs::path cases = fs::path(PM_SHARED_DIR) / "cases";
     if (!fs::exists(cases)) return best;
+    std::vector<fs::path> files;
     for (const auto& e : fs::recursive_directory_iterator(cases))
     {
         const std::string ext = e.path().extension().string();
-        if (e.is_regular_file() && (ext == ".stl" || ext == ".obj" || ext == ".fms") &&
-            e.file_size() > size)
+        if (e.is_regular_file() && (ext == ".stl" || ext == ".obj" || ext == ".fms"))
+            files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const fs::path& f : files)
+    {
+        const label n = readSurface(f).nTriangles();
+        if (n > most)
         {
-            size = e.file_size();
-            best = e.path();
+            most = n;
+            best = f;
         }
     }
     return best;
@@ -78,6 +88,7 @@ std::string loadAverage()
 
 int main(int argc, char** argv)
 {
+    setInfoQuiet(true);
     const fs::path file = argc > 1 ? fs::path(argv[1]) : largestSharedSurface();
     const size_t nQueries = argc > 2 ? std::stoul(argv[2]) : 2000000;
     if (file.empty())
@@ -86,7 +97,6 @@ int main(int argc, char** argv)
                      "bench_surfaceSearch: no surface (../shared/cases absent); pass one\n");
         return 1;
     }
-    setInfoQuiet(true);
     const TriSurface s = readSurface(file);
     Timer build;
     const SurfaceSearch search(s);
@@ -123,19 +133,27 @@ int main(int argc, char** argv)
     };
     auto fast = [&](const Point& p) { return search.nearest(p).distanceSqr; };
     auto slow = [&](const Point& p) { return search.nearestBruteForce(p).distanceSqr; };
-    double a, b;
-    row("BVH, near surface", 1, near, fast, a);
-    const double r2 = row("BVH, near surface", maxThreads, near, fast, a);
-    row("BVH, over bounding box", 1, spread, fast, b);
-    row("BVH, over bounding box", maxThreads, spread, fast, b);
-    double c, d;
-    const double rb = row("brute force, near surface", maxThreads, fewNear, slow, c);
-    row("brute force, bounding box", maxThreads, fewSpread, slow, d);
-    // The same answers on the brute-force subset.
-    double e;
-    rate(fewNear, maxThreads, fast, e);
+    double a, b, c, d, r2 = 0, rb = 0;
+    for (const int th : {1, maxThreads}) r2 = row("BVH, near surface", th, near, fast, a);
+    for (const int th : {1, maxThreads}) row("BVH, over bounding box", th, spread, fast, b);
+    for (const int th : {1, maxThreads})
+        rb = row("brute force, near surface", th, fewNear, slow, c);
+    for (const int th : {1, maxThreads}) row("brute force, bounding box", th, fewSpread, slow, d);
+    // The same answers on the brute-force subsets: triangle, point and distance, exactly.
+    label differ = 0;
+    for (const auto* pts : {&fewNear, &fewSpread})
+        for (const Point& p : *pts)
+        {
+            const NearestHit x = search.nearest(p), y = search.nearestBruteForce(p);
+            differ +=
+                x.triangle != y.triangle || x.point != y.point || x.distanceSqr != y.distanceSqr;
+        }
     std::printf("load average (the machine is shared): %s\n", loadAverage().c_str());
-    std::printf("BVH / brute force speed-up (near, %d threads): %.0fx; checksums %s\n", maxThreads,
-                r2 / rb, std::abs(e - c) <= 1e-12 * std::abs(c) ? "agree" : "DIFFER");
-    return 0;
+    std::printf("BVH / brute force speed-up (near, %d threads): %.0fx; %zu answers compared with "
+                "brute force (triangle, point, distance): %s\n",
+                maxThreads, r2 / rb, fewNear.size() + fewSpread.size(),
+                differ == 0 ? "all identical" : (std::to_string(differ) + " DIFFER").c_str());
+    (void)c;
+    (void)d;
+    return differ == 0 ? 0 : 2;
 }
