@@ -10,12 +10,16 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <map>
+#include <regex>
 #include <set>
 
+#include "core/Dictionary.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "octree/Octree.hpp"
+#include "surface/SurfaceIO.hpp"
 #include "surface/SurfacePrimitives.hpp"
 
 using namespace pm;
@@ -742,4 +746,76 @@ TEST(Octree, SphereConeCylinderAndRefinementSurfaceGetTheirSizes)
     EXPECT_GT(sizeAt(Point(-0.5, 0.5, -0.5)), 0.07);
     EXPECT_GT(sizeAt(Point(0.4, -0.3, 0.45)), 0.035); // inside the refinement surface, untouched
     EXPECT_LE(worstLevelJumpByProbing(t), 1);
+}
+
+// Issue 4: "every kept leaf touching patch P is no larger than P's requested size", on
+// the shared cases with their meshDicts as given. The requested size of a triangle is
+// worked out here from the settings alone: maxCellSize, boundaryCellSize, and every
+// localRefinement entry whose name matches the triangle's patch or one of its face
+// subsets (cellSize, or maxCellSize / 2^additionalRefinementLevels).
+TEST(Octree, SharedCasesKeptLeavesMeetEveryRequestedPatchSize)
+{
+    Quiet q;
+    const std::filesystem::path cases = std::filesystem::path(PM_SHARED_DIR) / "cases";
+    if (!std::filesystem::exists(cases)) GTEST_SKIP() << "shared cases absent";
+    auto matches = [](const std::string& pattern, const std::string& name)
+    {
+        if (pattern == name) return true;
+        try
+        {
+            return std::regex_match(name, std::regex(pattern));
+        }
+        catch (const std::regex_error&)
+        {
+            return false;
+        }
+    };
+    int nCases = 0;
+    for (const char* name : {"cutCubeOctree", "socketOctree", "sBendOctree", "elbow_90degree",
+                             "singleOrifice", "multipleOrifices", "asmoOctree", "sawOctree"})
+    {
+        SCOPED_TRACE(name);
+        const std::filesystem::path dir = cases / name;
+        if (!std::filesystem::exists(dir / "system" / "meshDict")) continue;
+        const OctreeSettings s =
+            readOctreeSettings(Dictionary::readFile(dir / "system" / "meshDict"), dir, false);
+        const TriSurface surface = readSurface(s.surfaceFile);
+        std::vector<double> requested(surface.nTriangles(), s.maxCellSize);
+        if (s.boundaryCellSize)
+            for (double& r : requested) r = std::min(r, *s.boundaryCellSize);
+        for (const PatchRefinement& r : s.localRefinement)
+        {
+            const double size = r.size.additionalLevels >= 0
+                                    ? s.maxCellSize / std::pow(2.0, r.size.additionalLevels)
+                                    : r.size.cellSize;
+            for (label t = 0; t < surface.nTriangles(); ++t)
+                if (matches(r.pattern, surface.patches[surface.trianglePatch[t]].name))
+                    requested[t] = std::min(requested[t], size);
+            for (const SurfaceSubset& sub : surface.faceSubsets)
+                if (matches(r.pattern, sub.name))
+                    for (label t : sub.items) requested[t] = std::min(requested[t], size);
+        }
+        Octree t(surface, s, loadRefinementGeometry(s));
+        t.build();
+        label checked = 0;
+        double finest = s.maxCellSize;
+        for (label a = 0; a < t.nLeaves(); ++a)
+        {
+            if (!t.isKept(a) || !t.isWall(a)) continue;
+            const double h = t.leafSize(t.coords()[a].level);
+            for (label tri : t.wallTriangles(a))
+            {
+                ++checked;
+                finest = std::min(finest, requested[tri]);
+                ASSERT_LE(h, requested[tri] * (1 + 1e-12))
+                    << "leaf " << a << " touching patch "
+                    << surface.patches[surface.trianglePatch[tri]].name;
+            }
+        }
+        EXPECT_GT(checked, 0);
+        std::cout << "    " << name << ": " << checked << " (leaf, triangle) pairs, finest request "
+                  << finest << "\n";
+        ++nCases;
+    }
+    if (nCases == 0) GTEST_SKIP() << "shared cases absent";
 }
