@@ -277,3 +277,28 @@ TEST(OctreeMesh, UnknownKeywordsAreWarnedAboutByName)
     EXPECT_NE(log.find("unknown keyword 'thickness'"), std::string::npos) << log;
     if (!HasFailure()) fs::remove_all(dir);
 }
+
+// Issue 4: -writeOctree writes the kept leaves as VTK: one voxel per kept leaf, with
+// the level and status (inside / boundary) of each.
+TEST(OctreeMesh, WriteOctreeWritesTheKeptLeavesAsVtk)
+{
+    const fs::path dir = boxCase("writeOctree", "surfaceFile \"box.stl\";\nmaxCellSize 0.25;\n"
+                                                "boundaryCellSize 0.125;\n");
+    const int rc =
+        run((binDir / "octreeMesh").string() + " -writeOctree -noTemplate -case " + dir.string(),
+            dir / "log");
+    const std::string log = slurp(dir / "log");
+    ASSERT_EQ(rc, 0) << log;
+    const double kept = pm::itest::figure(log, R"(kept leaves (\d+) of)");
+    ASSERT_GT(kept, 0) << log;
+    const std::string vtk = slurp(dir / "VTK" / "octreeLeaves.vtk");
+    const long n = static_cast<long>(kept);
+    EXPECT_NE(vtk.find("CELLS " + std::to_string(n) + " " + std::to_string(9 * n) + "\n"),
+              std::string::npos)
+        << vtk.substr(0, 300);
+    EXPECT_NE(vtk.find("CELL_TYPES " + std::to_string(n) + "\n"), std::string::npos);
+    EXPECT_NE(vtk.find("SCALARS level int 1"), std::string::npos);
+    EXPECT_NE(vtk.find("SCALARS status int 1"), std::string::npos);
+    EXPECT_FALSE(fs::exists(dir / "constant" / "polyMesh")); // -noTemplate
+    if (!HasFailure()) fs::remove_all(dir);
+}
