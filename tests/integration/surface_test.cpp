@@ -460,6 +460,24 @@ TEST(SurfaceIntegration, surfaceCheckUtilityReportAgreesWithOpenFoam)
         EXPECT_EQ(grabNumber(log, R"(illegal \(OpenFOAM's definition\)\s*:\s*(\d+))"),
                   grabNumber(theirs, R"(Surface has (\d+) illegal triangles)", 0));
         EXPECT_GE(grabNumber(log, R"(self-intersecting pairs\s*:\s*(\d+))"), 0) << log;
+        // The bounding box, corner by corner (both print the points' own coordinates).
+        auto box = [](const std::string& text, const std::string& label)
+        {
+            std::smatch m;
+            const std::string num = R"(([-+0-9.eE]+))";
+            const std::regex re(label + R"(\s*:\s*\()" + num + " " + num + " " + num +
+                                R"(\)\s*\()" + num + " " + num + " " + num + R"(\))");
+            std::vector<double> v;
+            if (std::regex_search(text, m, re))
+                for (int k = 1; k <= 6; ++k) v.push_back(std::stod(m[k]));
+            return v;
+        };
+        const std::vector<double> ourBox = box(log, "Bounding box"),
+                                  theirBox = box(theirs, "Bounding Box");
+        ASSERT_EQ(ourBox.size(), 6u) << log;
+        ASSERT_EQ(theirBox.size(), 6u) << theirs;
+        for (int k = 0; k < 6; ++k)
+            EXPECT_NEAR(ourBox[k], theirBox[k], 1e-5 * (std::abs(theirBox[k]) + 1e-3)) << k;
 
         // surfaceFeatureEdges -check: the same report, from "Statistics:" to the verdict.
         fs::create_directories(dir / "system");
@@ -478,5 +496,50 @@ TEST(SurfaceIntegration, surfaceCheckUtilityReportAgreesWithOpenFoam)
         };
         EXPECT_FALSE(report(log).empty()) << log;
         EXPECT_EQ(report(log), report(withCheck));
+    }
+}
+
+// Issue 3: malformed input stops the utilities with a message naming the file and the
+// line or triangle, and a non-zero exit status.
+TEST(SurfaceIntegration, malformedSurfaceStopsTheUtilitiesNamingFileAndPlace)
+{
+    const fs::path tool = fs::path(PM_BIN_DIR) / "surfaceCheck";
+    if (!fs::exists(tool)) GTEST_SKIP() << "surfaceCheck not built";
+    const fs::path dir = scratch("malformed");
+    TriSurface cube;
+    cube.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    cube.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    cube.trianglePatch = {0, 0, 0, 0};
+    cube.patches = {{"tet", "patch"}};
+    std::string binary = formatStlBinary(cube);
+    struct Bad
+    {
+        std::string file, bytes;
+        std::vector<std::string> expected;
+    };
+    const std::vector<Bad> cases = {
+        {"empty.stl", "", {"empty.stl", "empty file"}},
+        {"short.stl", binary.substr(0, binary.size() - 7), {"short.stl", "4 triangles"}},
+        {"nan.obj",
+         "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n",
+         {"From file: " + (dir / "nan.obj").string(), "line 3", "not finite"}},
+        {"missing.obj",
+         "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n",
+         {"From file: " + (dir / "missing.obj").string(), "line 5"}},
+        {"counts.fms",
+         "1(p patch)\n3((0 0 0)(1 0 0)(0 1 0))\n2\n(\n((0 1 2) 0)\n)\n0()0()0()0()\n",
+         {"From file: " + (dir / "counts.fms").string(), "line 6", "declared 2"}},
+        {"gz.stl.gz", "\x1f\x8b not really gzip", {"gz.stl.gz"}},
+    };
+    for (const Bad& c : cases)
+    {
+        SCOPED_TRACE(c.file);
+        std::ofstream(dir / c.file, std::ios::binary) << c.bytes;
+        int status = 0;
+        const std::string log = run(tool.string() + " " + (dir / c.file).string(), &status);
+        EXPECT_NE(status, 0) << log;
+        EXPECT_NE(log.find("FATAL ERROR"), std::string::npos) << log;
+        for (const std::string& e : c.expected)
+            EXPECT_NE(log.find(e), std::string::npos) << e << " in\n" << log;
     }
 }
