@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <tuple>
 #include <unordered_map>
@@ -436,13 +437,15 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     // Targets: the node points onto their nodes, the chain points onto their curves in
     // order along them.
     const label nP = mesh.nPoints();
-    std::vector<Point> target = mesh.points;
+    // The targets as (point, target) in the order they are set, not a copy of every
+    // point: a later one for the same point replaces an earlier one.
+    std::vector<std::pair<label, Point>> targets;
     std::vector<char> role(nP, 0); // 1 edge point, 2 corner (node) point
     for (label n = 0; n < static_cast<label>(fc.nodes.size()); ++n)
     {
         const label p = mc.nodePoint[n];
         if (p == noLabel || fixed[p]) continue;
-        target[p] = fc.nodes[n];
+        targets.emplace_back(p, fc.nodes[n]);
         role[p] = 2;
     }
     for (std::size_t c = 0; c < fc.curves.size(); ++c)
@@ -453,10 +456,13 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
         for (std::size_t i = 1; i + 1 < chain.size(); ++i)
         {
             if (fixed[chain[i]]) continue;
-            target[chain[i]] = t[i];
+            targets.emplace_back(chain[i], t[i]);
             role[chain[i]] = 1;
         }
     }
+    // By point, the last one set last among those of a point.
+    std::stable_sort(targets.begin(), targets.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<label> corners, edgePoints;
     for (label p : addr.boundaryPoints)
     {
@@ -541,8 +547,13 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     for (label p : snapped) held[p] = 1;
     // The targets of the snapped points only (by index into snapped).
     std::vector<Point> snappedTarget(snapped.size());
-    for (std::size_t i = 0; i < snapped.size(); ++i) snappedTarget[i] = target[snapped[i]];
-    std::vector<Point>().swap(target);
+    for (std::size_t i = 0; i < snapped.size(); ++i)
+    {
+        const auto last = std::upper_bound(targets.begin(), targets.end(), snapped[i],
+                                           [](label p, const auto& t) { return p < t.first; });
+        snappedTarget[i] = std::prev(last)->second;
+    }
+    std::vector<std::pair<label, Point>>().swap(targets);
     // The chain points at their places slide along their curves before each step's
     // guard (see FeatureCaptureSlide); those that slid take their new place as target.
     label nSlid = 0;

@@ -136,12 +136,16 @@ void displacementLayers(const MeshAddressing& addr, label nPoints, int nLayers,
 
 // trial - mesh.points on the boundary, carried into the layers: each point takes the
 // mean displacement of its neighbours one layer out, scaled so it fades linearly to
-// nothing one layer beyond the last.
+// nothing one layer beyond the last. trial[i] is the trial position of movable[i] (the
+// boundary points and the layers, ascending).
 void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
                        const std::vector<char>& fixed,
                        const std::vector<std::vector<label>>& layers,
-                       const std::vector<int>& layerOf, std::vector<Point>& trial)
+                       const std::vector<int>& layerOf, const std::vector<label>& movable,
+                       std::vector<Point>& trial)
 {
+    auto slotOf = [&](label q)
+    { return std::lower_bound(movable.begin(), movable.end(), q) - movable.begin(); };
     const int nLayers = static_cast<int>(layers.size());
     for (int l = 1; l <= nLayers; ++l)
     {
@@ -157,10 +161,10 @@ void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
                               for (label q : addr.pointPoints[p])
                               {
                                   if (layerOf[q] != l - 1) continue;
-                                  sum += trial[q] - mesh.points[q];
+                                  sum += trial[slotOf(q)] - mesh.points[q];
                                   ++n;
                               }
-                              if (n > 0) trial[p] = mesh.points[p] + (fade / n) * sum;
+                              if (n > 0) trial[slotOf(p)] = mesh.points[p] + (fade / n) * sum;
                           });
     }
 }
@@ -186,6 +190,20 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     so.nBandLayers = options.nBandLayers;
     so.qualityGuardAngle = 90.0; // during attraction only validity matters
     const label nB = static_cast<label>(addr.boundaryPoints.size());
+    // The points a step can move (the boundary points and the layers, ascending) and
+    // their trial positions by index into them: no copy of every point.
+    std::vector<label> movable = addr.boundaryPoints;
+    for (const std::vector<label>& layer : layers)
+    {
+        const std::size_t mid = movable.size();
+        movable.insert(movable.end(), layer.begin(), layer.end());
+        std::inplace_merge(movable.begin(), movable.begin() + mid, movable.end());
+    }
+    std::vector<label> boundarySlot(nB); // of boundary point i in movable
+    for (label i = 0; i < nB; ++i)
+        boundarySlot[i] = static_cast<label>(
+            std::lower_bound(movable.begin(), movable.end(), addr.boundaryPoints[i]) -
+            movable.begin());
     std::vector<Point> trial;
     // The guard's reference: where the points a step moves were when it started (a journal
     // of those points, not a copy of every point).
@@ -221,7 +239,9 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
         const double frac = step < options.nSteps ? 1.0 / (options.nSteps - step) : 1.0;
         clock.reset();
         startStep();
-        trial = mesh.points;
+        trial.resize(movable.size());
+        tbb::parallel_for(std::size_t(0), movable.size(),
+                          [&](std::size_t i) { trial[i] = mesh.points[movable[i]]; });
         tbb::parallel_for(label(0), nB,
                           [&](label i)
                           {
@@ -229,10 +249,12 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                               if ((!fixed.empty() && fixed[p]) || !moves[p]) return;
                               const NearestHit hit = surface.nearest(mesh.points[p]);
                               if (!hit.hit()) return;
-                              trial[p] = mesh.points[p] + frac * (hit.point - mesh.points[p]);
+                              trial[boundarySlot[i]] =
+                                  mesh.points[p] + frac * (hit.point - mesh.points[p]);
                           });
-        if (!layers.empty()) carryDisplacement(mesh, addr, fixed, layers, layerOf, trial);
-        moveSafely(mesh, addr, trial, options.safe, geom);
+        if (!layers.empty())
+            carryDisplacement(mesh, addr, fixed, layers, layerOf, movable, trial);
+        moveSafely(mesh, addr, movable, trial, options.safe, geom);
         // Not held while the smoother makes its own trial positions.
         std::vector<Point>().swap(trial);
         lap(tMoves);
