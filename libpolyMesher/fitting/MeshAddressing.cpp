@@ -85,7 +85,58 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
             }
         };
     };
-    buildCsr(nP, edgePairs(0, nF), pointPoints);
+    {
+        // The full table for the time it takes to find the points near the boundary.
+        CsrList all;
+        buildCsr(nP, edgePairs(0, nF), all);
+        std::vector<char> near(nP, 0);
+        std::vector<label> front, next;
+        for (label f = nI; f < nF; ++f)
+        {
+            for (label v : mesh.face(f))
+            {
+                if (near[v]) continue;
+                near[v] = 1;
+                front.push_back(v);
+            }
+        }
+        for (int depth = 1; depth <= PointNeighbours::nearDepth; ++depth)
+        {
+            next.clear();
+            for (label p : front)
+            {
+                for (label q : all[p])
+                {
+                    if (near[q]) continue;
+                    near[q] = 1;
+                    next.push_back(q);
+                }
+            }
+            front.swap(next);
+        }
+        SparseCsrList& rows = pointPoints.near;
+        rows.rows.clear();
+        for (label p = 0; p < nP; ++p)
+        {
+            if (near[p]) rows.rows.push_back(p);
+        }
+        rows.byRow.offsets.assign(rows.rows.size() + 1, 0);
+        for (std::size_t s = 0; s < rows.rows.size(); ++s)
+        {
+            const label p = rows.rows[s];
+            rows.byRow.offsets[s + 1] = rows.byRow.offsets[s] + all.offsets[p + 1] - all.offsets[p];
+        }
+        rows.byRow.list.resize(rows.byRow.offsets.back());
+        for (std::size_t s = 0; s < rows.rows.size(); ++s)
+        {
+            const auto row = all[rows.rows[s]];
+            std::copy(row.begin(), row.end(), rows.byRow.list.begin() + rows.byRow.offsets[s]);
+        }
+        rows.rows.shrink_to_fit();
+    }
+    pointPoints.mesh = &mesh;
+    pointPoints.pointCells = &pointCells;
+    pointPoints.cellFaces = &cellFaces;
 
     isBoundaryPoint.assign(nP, 0);
     CsrList full;
@@ -125,5 +176,28 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
     keepBoundaryRows(full, pointBoundaryFaces);
     buildCsr(nP, edgePairs(nI, nF), full);
     keepBoundaryRows(full, boundaryPointPoints);
+}
+
+std::vector<label> PointNeighbours::compute(label p) const
+{
+    std::vector<label> row;
+    for (label c : (*pointCells)[p])
+    {
+        for (label f : (*cellFaces)[c])
+        {
+            if (mesh->owner[f] != c) continue;
+            const auto fv = mesh->face(f);
+            const std::size_t n = fv.size();
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                if (fv[i] != p) continue;
+                row.push_back(fv[i == 0 ? n - 1 : i - 1]);
+                row.push_back(fv[i + 1 == n ? 0 : i + 1]);
+            }
+        }
+    }
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    return row;
 }
 } // namespace pm

@@ -52,11 +52,56 @@ struct SparseCsrList
     }
 };
 
+// One row of PointNeighbours: a view of a stored row, or a row computed for the call.
+class NeighbourRow
+{
+public:
+    explicit NeighbourRow(std::span<const label> stored) : view_(stored) {}
+    explicit NeighbourRow(std::vector<label>&& computed)
+        : own_(std::move(computed)), view_(own_.data(), own_.size())
+    {
+    }
+    NeighbourRow(const NeighbourRow&) = delete;
+    NeighbourRow& operator=(const NeighbourRow&) = delete;
+    const label* begin() const { return view_.data(); }
+    const label* end() const { return view_.data() + view_.size(); }
+    std::size_t size() const { return view_.size(); }
+    bool empty() const { return view_.empty(); }
+    label operator[](std::size_t i) const { return view_[i]; }
+
+private:
+    std::vector<label> own_;
+    std::span<const label> view_;
+};
+
+// The points joined to each point by a face edge, ascending. Rows are stored only for the
+// points within nearDepth edges of the boundary (the projection's displacement layers and
+// feature capture walk there); any other row is worked out from the faces of the point's
+// cells when asked for (the untangler's few bad cells). A full table was a tenth of the
+// fitting's memory on a sphere in a large box.
+struct PointNeighbours
+{
+    static constexpr int nearDepth = 3;
+    SparseCsrList near;
+    const PolyMesh* mesh = nullptr;
+    const CsrList* pointCells = nullptr;
+    const CsrList* cellFaces = nullptr;
+
+    NeighbourRow operator[](label p) const
+    {
+        const label s = near.slot(p);
+        if (s != noLabel) return NeighbourRow(near.byRow[s]);
+        return NeighbourRow(compute(p));
+    }
+    // Row p from the faces (each once, from its owner, which holds p too).
+    std::vector<label> compute(label p) const;
+};
+
 struct MeshAddressing
 {
-    CsrList cellFaces;   // faces of each cell, ascending
-    CsrList pointCells;  // cells around each point, ascending
-    CsrList pointPoints; // points joined to each point by a face edge, ascending
+    CsrList cellFaces;           // faces of each cell, ascending
+    CsrList pointCells;          // cells around each point, ascending
+    PointNeighbours pointPoints; // points joined to each point by a face edge, ascending
     // Boundary faces using each point, ascending; rows kept for boundary points only.
     SparseCsrList pointBoundaryFaces;
     // For boundary points: neighbours along boundary-face edges, ascending.
@@ -65,5 +110,8 @@ struct MeshAddressing
     std::vector<label> boundaryPoints; // ascending
 
     explicit MeshAddressing(const PolyMesh& mesh);
+    // pointPoints refers to the members above.
+    MeshAddressing(const MeshAddressing&) = delete;
+    MeshAddressing& operator=(const MeshAddressing&) = delete;
 };
 } // namespace pm

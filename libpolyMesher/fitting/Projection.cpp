@@ -252,8 +252,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                               trial[boundarySlot[i]] =
                                   mesh.points[p] + frac * (hit.point - mesh.points[p]);
                           });
-        if (!layers.empty())
-            carryDisplacement(mesh, addr, fixed, layers, layerOf, movable, trial);
+        if (!layers.empty()) carryDisplacement(mesh, addr, fixed, layers, layerOf, movable, trial);
         moveSafely(mesh, addr, movable, trial, options.safe, geom);
         // Not held while the smoother makes its own trial positions.
         std::vector<Point>().swap(trial);

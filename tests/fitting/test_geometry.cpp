@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "TestMeshes.hpp"
@@ -118,5 +119,34 @@ TEST(NearestSurface, TriangleClosestPointMatchesSampling)
             }
         EXPECT_LE(d, best + 1e-12);
         EXPECT_GE(d, best - 0.05); // q is on the triangle, near the best sample
+    }
+}
+
+// Edge neighbours are stored near the boundary only; every row, stored or worked out
+// when asked for, is the one a full table of the face edges gives.
+TEST(MeshAddressing, PointNeighboursStoredNearTheBoundaryOrComputed)
+{
+    PolyMesh m = test::hexBlock(10, 0.0, 1.0);
+    const MeshAddressing addr(m);
+    std::vector<std::vector<label>> full(m.nPoints());
+    for (label f = 0; f < m.nFaces(); ++f)
+    {
+        const auto fv = m.face(f);
+        for (std::size_t i = 0; i < fv.size(); ++i)
+        {
+            const label a = fv[i], b = fv[(i + 1) % fv.size()];
+            full[a].push_back(b);
+            full[b].push_back(a);
+        }
+    }
+    // Points 4 or more edges from the boundary (indices 4..6 in each direction) have
+    // no stored row.
+    EXPECT_EQ(addr.pointPoints.near.rows.size(), std::size_t(11 * 11 * 11 - 3 * 3 * 3));
+    for (label p = 0; p < m.nPoints(); ++p)
+    {
+        std::sort(full[p].begin(), full[p].end());
+        full[p].erase(std::unique(full[p].begin(), full[p].end()), full[p].end());
+        const auto row = addr.pointPoints[p];
+        EXPECT_EQ(std::vector<label>(row.begin(), row.end()), full[p]) << "point " << p;
     }
 }
