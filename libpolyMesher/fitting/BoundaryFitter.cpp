@@ -46,6 +46,12 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
     // Kept up to date with mesh.points by every step below.
     FittingGeometry geom(mesh, addr);
+    // The template is valid and of good quality: the quality guard falls back on it. The
+    // journal keeps the template positions of the points that move, not of every point.
+    std::optional<PointJournal> ownTemplate;
+    PointJournal& templ =
+        options.templateJournal ? *options.templateJournal : ownTemplate.emplace(mesh.nPoints());
+    geom.journals.push_back(&templ);
     logStep("template", mesh, addr, geom, t);
 
     std::vector<char> fixed(mesh.nPoints(), 0);
@@ -68,12 +74,6 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         }
         stageStart.reset(); // not needed until the next stage
     };
-    // The template is valid and of good quality: the quality guard falls back on it.
-    std::vector<Point> ownReference;
-    if (!options.templatePoints) ownReference = mesh.points;
-    const std::vector<Point>& reference =
-        options.templatePoints ? *options.templatePoints : ownReference;
-
     t.reset();
     ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection, geom);
     info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
@@ -134,13 +134,16 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
     if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, geom, t);
 
+    // Every point the last guard moves was recorded before: it blends points back
+    // towards their template positions only.
+    geom.journals.pop_back();
     if (options.guardQuality)
     {
         t.reset();
         if (nStageBlended > 0)
             info() << "    quality bound held in the stages: " << nStageBlended
                    << " point moves cut back\n";
-        res.guard = guardQuality(mesh, addr, reference, options.guard, geom);
+        res.guard = guardQuality(mesh, addr, templ, options.guard, geom);
         for (const std::string& line : res.guard.releaseLog) warning("fitBoundary: " + line);
         res.nReleasedBoundaryPoints += res.guard.nReleasedBoundaryPoints;
         info() << "    quality guard: " << res.guard.nBadFacesBefore << " faces above the bound"

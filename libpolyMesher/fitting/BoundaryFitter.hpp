@@ -45,9 +45,10 @@ struct BoundaryFitterOptions
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;
-    // The point positions before fitting, if the caller keeps them anyway (must stay
-    // unchanged during the call); else fitBoundary keeps its own copy.
-    const std::vector<Point>* templatePoints = nullptr;
+    // Where the caller wants the positions before fitting of the points fitting moves (a
+    // journal of as many points as the mesh, empty on entry; every move is recorded in it,
+    // and it is the last quality guard's reference); else fitBoundary keeps its own.
+    PointJournal* templateJournal = nullptr;
 };
 
 struct BoundaryFitterResult

@@ -68,7 +68,8 @@ void stageHeader(const std::string& what)
 // cells and the number of points stay, so they are not copied.
 struct MorphedTemplate
 {
-    std::vector<Point> points;
+    // The template positions of the points fitting moved (filled by fitBoundary).
+    PointJournal points;
     label nInternalFaces = 0;
     label nInternalVertices = 0;        // faceOffsets[nInternalFaces]
     std::vector<label> boundaryOffsets; // of the boundary faces, from nInternalVertices
@@ -78,7 +79,7 @@ struct MorphedTemplate
     std::vector<Zone> faceZones;
 
     explicit MorphedTemplate(const PolyMesh& mesh)
-        : points(mesh.points), nInternalFaces(mesh.nInternalFaces()),
+        : points(mesh.nPoints()), nInternalFaces(mesh.nInternalFaces()),
           nInternalVertices(mesh.faceOffsets[mesh.nInternalFaces()]),
           boundaryOffsets(mesh.faceOffsets.begin() + mesh.nInternalFaces(), mesh.faceOffsets.end()),
           boundaryVertices(mesh.faceVertices.begin() + nInternalVertices, mesh.faceVertices.end()),
@@ -90,14 +91,16 @@ struct MorphedTemplate
     // Puts the template back into mesh, the fitted version of it.
     void restore(PolyMesh& mesh)
     {
-        if (mesh.nPoints() != static_cast<label>(points.size()) ||
+        if (mesh.nPoints() != static_cast<label>(points.recorded.size()) ||
             mesh.nInternalFaces() != nInternalFaces ||
             mesh.faceOffsets[nInternalFaces] != nInternalVertices)
         {
             fatal("runMeshWorkflow: boundary fitting changed the internal faces or the points "
                   "of the mesh; the morphed template cannot be restored");
         }
-        mesh.points = std::move(points);
+        for (std::size_t i = 0; i < points.points.size(); ++i)
+            mesh.points[points.points[i]] = points.start[i];
+        points = PointJournal(0);
         mesh.faceOffsets.resize(nInternalFaces);
         mesh.faceOffsets.insert(mesh.faceOffsets.end(), boundaryOffsets.begin(),
                                 boundaryOffsets.end());
@@ -227,10 +230,11 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         const SearchNearest nearest(search);
         // The morphed template passes every check; the fitted mesh must too, or the
         // template is what gets written (with the user's patch names), and the log says so.
-        // Fitting moves points and regroups boundary faces only, so the points and the
-        // boundary part are all of the morphed template that need keeping.
+        // Fitting moves points and regroups boundary faces only, so the template positions
+        // of the points it moves and the boundary part are all of the morphed template that
+        // need keeping.
         MorphedTemplate morphed(mesh);
-        fitOptions.templatePoints = &morphed.points;
+        fitOptions.templateJournal = &morphed.points;
         const Dictionary* renameDict = meshDict.findDict("renameBoundary");
         fitBoundary(mesh, nearest, fitOptions, renameDict);
         MeshVerdict fitted = meshVerdict(mesh);

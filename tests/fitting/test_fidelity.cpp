@@ -84,3 +84,32 @@ TEST(Fidelity, SphereFitWithinFivePercent)
     EXPECT_LT(r.distance.p99RelativeDistance, fidelityTolerance);
     EXPECT_EQ(r.stats.nInvertedTets, 0);
 }
+
+// The template journal holds the position before fitting of every point that moved (and
+// only those), so the template can be put back from it exactly.
+TEST(Fidelity, TemplateJournalRestoresTheTemplate)
+{
+    PolyMesh m = test::hexBlock(10, -1.0, 1.0);
+    const std::vector<Point> before = m.points;
+    const TriSurface sphere = makeSphere(Point::Zero(), 1.25, 3, "sphere");
+    const BruteForceNearest nearest(sphere);
+    BoundaryFitterOptions opt;
+    PointJournal journal(m.nPoints());
+    opt.templateJournal = &journal;
+    fitBoundary(m, nearest, opt);
+    label nMoved = 0;
+    for (label p = 0; p < m.nPoints(); ++p)
+    {
+        if (m.points[p] == before[p]) continue;
+        ++nMoved;
+        EXPECT_TRUE(journal.recorded[p]) << "point " << p;
+    }
+    EXPECT_GT(nMoved, 0);
+    ASSERT_EQ(journal.points.size(), journal.start.size());
+    for (std::size_t i = 0; i < journal.points.size(); ++i)
+    {
+        EXPECT_EQ(journal.start[i], before[journal.points[i]]);
+        m.points[journal.points[i]] = journal.start[i];
+    }
+    EXPECT_EQ(m.points, before);
+}
