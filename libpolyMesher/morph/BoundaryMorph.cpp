@@ -411,23 +411,22 @@ label mergeEdges(PolyMesh& m, const std::vector<char>& mergedFace)
         ++nRemoved;
     }
     if (nRemoved == 0) return 0;
-    std::vector<label> offsets(nF + 1, 0);
-    for (label f = 0; f < nF; ++f) offsets[f + 1] = offsets[f] + size[f];
-    std::vector<label> verts(offsets[nF]);
-    tbb::parallel_for(tbb::blocked_range<label>(0, nF, 4096),
-                      [&](const tbb::blocked_range<label>& r)
-                      {
-                          for (label f = r.begin(); f < r.end(); ++f)
-                          {
-                              label o = offsets[f];
-                              for (label v : m.face(f))
-                              {
-                                  if (!removed[v]) verts[o++] = v;
-                              }
-                          }
-                      });
-    m.faceOffsets = std::move(offsets);
-    m.faceVertices = std::move(verts);
+    for (auto* v : {&pfStart, &pf, &size}) std::vector<label>().swap(*v);
+    // In place, in face order: a face's vertices move down only, never past one not read
+    // yet, so no second copy of the face arrays is needed.
+    label o = 0;
+    for (label f = 0; f < nF; ++f)
+    {
+        const label first = m.faceOffsets[f], last = m.faceOffsets[f + 1];
+        m.faceOffsets[f] = o;
+        for (label i = first; i < last; ++i)
+        {
+            const label v = m.faceVertices[i];
+            if (!removed[v]) m.faceVertices[o++] = v;
+        }
+    }
+    m.faceOffsets[nF] = o;
+    m.faceVertices.resize(o);
     return nRemoved;
 }
 
@@ -505,9 +504,16 @@ PassResult runPass(const PolyMesh& in, const std::vector<label>& cfStart,
     const label nI = in.nInternalFaces();
     const label nB = static_cast<label>(refs.size());
     m.points = in.points;
+    // Sized once: growing the face arrays face by face would hold two copies of them at
+    // every reallocation (the morph's memory peak on large meshes).
+    std::size_t nBoundaryVertices = 0;
+    for (const Ref& r : refs) nBoundaryVertices += blocks[r.block].faces[r.index].vCount;
+    m.owner.reserve(nI + nB);
     m.owner.assign(in.owner.begin(), in.owner.begin() + nI);
     m.neighbour = in.neighbour;
+    m.faceOffsets.reserve(nI + nB + 1);
     m.faceOffsets.assign(in.faceOffsets.begin(), in.faceOffsets.begin() + nI + 1);
+    m.faceVertices.reserve(in.faceOffsets[nI] + nBoundaryVertices);
     m.faceVertices.assign(in.faceVertices.begin(), in.faceVertices.begin() + in.faceOffsets[nI]);
     res.merged.assign(nI + nB, 0);
     for (label i = 0; i < nB; ++i)
