@@ -101,9 +101,10 @@ namespace
 // nBoundaryLayers layers and never when held (they stay where they are).
 void neighbourLayers(const MeshAddressing& addr, const std::vector<label>& seeds, int nLayers,
                      int nBoundaryLayers, const std::vector<char>& held,
-                     std::vector<std::vector<label>>& layers, std::vector<int>& layerOf)
+                     std::vector<std::vector<label>>& layers, std::vector<signed char>& layerOf)
 {
     layers.clear();
+    nLayers = std::min(nLayers, 127); // layerOf holds a byte per point
     for (label p : seeds) layerOf[p] = 0;
     const std::vector<label>* front = &seeds;
     for (int l = 1; l <= nLayers; ++l)
@@ -115,7 +116,7 @@ void neighbourLayers(const MeshAddressing& addr, const std::vector<label>& seeds
             {
                 if (layerOf[q] >= 0) continue;
                 if (addr.isBoundaryPoint[q] && (l > nBoundaryLayers || held[q])) continue;
-                layerOf[q] = l;
+                layerOf[q] = static_cast<signed char>(l);
                 next.push_back(q);
             }
         }
@@ -133,16 +134,28 @@ struct RegionProjector
 {
     const NearestSurface& surface;
     const std::vector<label>& triangleRegion;
+    // By boundary point (index into boundaryPoints, ascending): only they have a region.
+    const std::vector<label>& boundaryPoints;
     std::vector<label> pointRegion;  // noLabel: any region (not known or on a chain)
     std::vector<label> homeTriangle; // noLabel: none
+
+    // Index of p in boundaryPoints, noLabel if p is not a boundary point.
+    label slot(label p) const
+    {
+        const auto it = std::lower_bound(boundaryPoints.begin(), boundaryPoints.end(), p);
+        return it != boundaryPoints.end() && *it == p
+                   ? static_cast<label>(it - boundaryPoints.begin())
+                   : noLabel;
+    }
 
     Point project(label p, const Point& x) const
     {
         const NearestHit hit = surface.nearest(x);
         if (!hit.hit()) return x;
-        const label r = pointRegion[p];
+        const label b = slot(p);
+        const label r = b == noLabel ? noLabel : pointRegion[b];
         if (r == noLabel || triangleRegion[hit.triangle] == r) return hit.point;
-        const label t = homeTriangle[p];
+        const label t = homeTriangle[b];
         if (t == noLabel) return x;
         const TriSurface& s = surface.surface();
         const auto& tr = s.triangles[t];
@@ -159,7 +172,7 @@ struct RegionProjector
 // follow stay on the plane of the surface triangle they are on (planeOf).
 void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
                        const std::vector<std::vector<label>>& layers,
-                       const std::vector<int>& layerOf, const RegionProjector& onRegion,
+                       const std::vector<signed char>& layerOf, const RegionProjector& onRegion,
                        const std::vector<label>& movers, std::vector<Point>& trial)
 {
     // trial[i] is the trial position of movers[i] (ascending: the seeds and the layers).
@@ -213,7 +226,7 @@ void relaxBoundaryBand(PolyMesh& mesh, const MeshAddressing& addr, const RegionP
     }
     std::sort(band.begin(), band.end());
     if (band.empty()) return;
-    std::vector<int> layerOf(mesh.nPoints(), -1);
+    std::vector<signed char> layerOf(mesh.nPoints(), -1);
     std::vector<std::vector<label>> layers;
     // Trial positions of the band (by index into band) and of the interior ring next to
     // it only: no copy of every point.
@@ -298,7 +311,7 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     if (pts.empty()) return out;
     auto targetOf = [&](label p) -> const Point&
     { return target[std::lower_bound(pts.begin(), pts.end(), p) - pts.begin()]; };
-    std::vector<int> layerOf(mesh.nPoints(), -1);
+    std::vector<signed char> layerOf(mesh.nPoints(), -1);
     std::vector<std::vector<label>> layers;
     // Only the interior is smoothed (it makes room).
     std::vector<char> still(mesh.nPoints(), 0);
@@ -417,7 +430,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                           faceRegion[b] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
                           faceTriangle[b] = hit.triangle;
                       });
-    std::vector<int> pointRegions(mesh.nPoints(), 0);
+    std::vector<unsigned char> pointRegions(mesh.nPoints(), 0);
     tbb::parallel_for(std::size_t(0), addr.boundaryPoints.size(),
                       [&](std::size_t i)
                       {
@@ -471,8 +484,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     }
     // The regions on the mesh: the boundary faces joined across edges that are not on a
     // chain, each part taking the region most of its faces are nearest to.
-    RegionProjector onRegion{surface, sf.triangleRegion, std::vector<label>(nP, noLabel),
-                             std::vector<label>(nP, noLabel)};
+    const std::size_t nBP = addr.boundaryPoints.size();
+    RegionProjector onRegion{surface, sf.triangleRegion, addr.boundaryPoints,
+                             std::vector<label>(nBP, noLabel), std::vector<label>(nBP, noLabel)};
     {
         std::vector<std::pair<label, label>> chainEdges;
         for (const std::vector<label>& chain : mc.chains)
@@ -512,8 +526,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
         std::vector<label> partRegion(nBF, noLabel), best(nBF, 0);
         for (const auto& [key, n] : votes)
             if (n > best[key.first]) best[key.first] = n, partRegion[key.first] = key.second;
-        for (label p : addr.boundaryPoints)
+        for (std::size_t bi = 0; bi < nBP; ++bi)
         {
+            const label p = addr.boundaryPoints[bi];
             if (role[p]) continue; // on a chain: between regions
             label r = noLabel;
             bool one = true;
@@ -524,13 +539,13 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                 r = rf;
             }
             if (!one) continue;
-            onRegion.pointRegion[p] = r;
+            onRegion.pointRegion[bi] = r;
             for (label f : addr.pointBoundaryFaces[p])
             {
                 const label t = faceTriangle[f - nI];
                 if (t != noLabel && sf.triangleRegion[t] == r)
                 {
-                    onRegion.homeTriangle[p] = t;
+                    onRegion.homeTriangle[bi] = t;
                     break;
                 }
             }

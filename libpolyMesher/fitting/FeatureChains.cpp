@@ -132,7 +132,7 @@ FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<l
 
 MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& addr,
                                  const FeatureCurves& fc, const std::vector<double>& size,
-                                 const std::vector<int>& pointRegions,
+                                 const std::vector<unsigned char>& pointRegions,
                                  const FeatureChainOptions& options)
 {
     MeshFeatureChains res;

@@ -70,7 +70,7 @@ struct MeshFeatureChains
 // surface regions its boundary faces lie on (may be empty: not used).
 MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& addr,
                                  const FeatureCurves& curves, const std::vector<double>& size,
-                                 const std::vector<int>& pointRegions,
+                                 const std::vector<unsigned char>& pointRegions,
                                  const FeatureChainOptions& options = {});
 
 // Positions on the curve for the points of a chain, in its order and strictly
