@@ -106,19 +106,21 @@ bool faceHasPoint(const PolyMesh& mesh, label f, label p)
     return false;
 }
 
-// The faces around the points that may move and, per iteration, each one's ideal plane
-// (through its centre, normal to the line joining its cell centres; a boundary face's
-// own plane) and weight. Built once per call; a face is evaluated once per iteration,
-// not once per point on it.
+// The faces around the points that may move; each one's ideal plane (through its centre,
+// normal to the line joining its cell centres; a boundary face's own plane) and weight
+// are worked out where a point asks for them, from the geometry of the last update: a
+// table of them for every face around the moving points was the fitting's memory peak on
+// a sphere in a large box. Built once per call.
 struct IdealPlanes
 {
     std::vector<label> faces; // ascending
     CsrList pointSlots;       // per moving point: indices into faces
-    std::vector<Vector> normal;
-    std::vector<double> weight;
-    const FittingGeometry* geom = nullptr; // the face centres, at the last update
+    const PolyMesh* mesh = nullptr;
+    const FittingGeometry* geom = nullptr; // the figures, at the last update
+    double badFaceWeight = 0.0;
 
-    IdealPlanes(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<label>& points)
+    IdealPlanes(const PolyMesh& m, const MeshAddressing& addr, const std::vector<label>& points)
+        : mesh(&m)
     {
         // Each face of a point once: from its owner cell, which holds the point too.
         std::vector<label> pointFaces;
@@ -129,7 +131,7 @@ struct IdealPlanes
             {
                 for (label f : addr.cellFaces[c])
                 {
-                    if (mesh.owner[f] == c && faceHasPoint(mesh, f, p)) pointFaces.push_back(f);
+                    if (m.owner[f] == c && faceHasPoint(m, f, p)) pointFaces.push_back(f);
                 }
             }
             pointSlots.offsets.push_back(static_cast<label>(pointFaces.size()));
@@ -144,35 +146,34 @@ struct IdealPlanes
             pointSlots.list[i] = static_cast<label>(
                 std::lower_bound(faces.begin(), faces.end(), pointFaces[i]) - faces.begin());
         }
-        normal.resize(faces.size());
-        weight.resize(faces.size());
     }
 
-    void update(const PolyMesh& mesh, const FittingGeometry& g, double badFaceWeight)
+    void update(const FittingGeometry& g, double weightOfBadFaces)
     {
         geom = &g;
-        tbb::parallel_for(std::size_t(0), faces.size(),
-                          [&](std::size_t i)
-                          {
-                              const label f = faces[i];
-                              const Vector& sf = g.faceAreas[f];
-                              Vector n = f < mesh.nInternalFaces()
-                                             ? Vector(g.cells[mesh.neighbour[f]].centre -
-                                                      g.cells[mesh.owner[f]].centre)
-                                             : sf;
-                              const double mag = n.norm();
-                              const double magS = sf.norm();
-                              if (mag < VSMALL || magS < VSMALL)
-                              {
-                                  normal[i] = Vector::Zero();
-                                  weight[i] = 0.0;
-                                  return;
-                              }
-                              n /= mag;
-                              normal[i] = n;
-                              // Faces far from orthogonal pull harder, so the worst improve too.
-                              weight[i] = 1.0 + badFaceWeight * (1.0 - n.dot(sf) / magS);
-                          });
+        badFaceWeight = weightOfBadFaces;
+    }
+
+    // Unit normal and weight of the plane of face f (zero for a degenerate face).
+    void plane(label f, Vector& normal, double& weight) const
+    {
+        const FittingGeometry& g = *geom;
+        const Vector& sf = g.faceAreas[f];
+        Vector n = f < mesh->nInternalFaces()
+                       ? Vector(g.cells[mesh->neighbour[f]].centre - g.cells[mesh->owner[f]].centre)
+                       : sf;
+        const double mag = n.norm();
+        const double magS = sf.norm();
+        if (mag < VSMALL || magS < VSMALL)
+        {
+            normal = Vector::Zero();
+            weight = 0.0;
+            return;
+        }
+        n /= mag;
+        normal = n;
+        // Faces far from orthogonal pull harder, so the worst improve too.
+        weight = 1.0 + badFaceWeight * (1.0 - n.dot(sf) / magS);
     }
 
     // Mean of the projections of x (the i-th moving point) onto its faces' ideal planes,
@@ -183,8 +184,12 @@ struct IdealPlanes
         double wSum = 0.0;
         for (label k : pointSlots[static_cast<label>(i)])
         {
-            sum -= weight[k] * ((x - geom->faceCentre(faces[k])).dot(normal[k])) * normal[k];
-            wSum += weight[k];
+            const label f = faces[k];
+            Vector normal;
+            double weight;
+            plane(f, normal, weight);
+            sum -= weight * ((x - geom->faceCentre(f)).dot(normal)) * normal;
+            wSum += weight;
         }
         return wSum > 0 ? Vector(sum / wSum) : Vector(Vector::Zero());
     }
@@ -269,7 +274,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     for (int it = 0; it < options.nIterations && !active.empty(); ++it)
     {
         ++res.nIterations;
-        planes.update(mesh, geom, options.badFaceWeight);
+        planes.update(geom, options.badFaceWeight);
         // The points that move (indices into active, their points and trial positions).
         movers.clear();
         undonePoints.clear();

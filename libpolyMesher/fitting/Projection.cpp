@@ -109,8 +109,9 @@ namespace
 // Interior points by their edge distance to the boundary, layer 1 .. nLayers, each
 // layer ascending; layerOf: 0 on the boundary, -1 beyond the last layer.
 void displacementLayers(const MeshAddressing& addr, label nPoints, int nLayers,
-                        std::vector<std::vector<label>>& layers, std::vector<int>& layerOf)
+                        std::vector<std::vector<label>>& layers, std::vector<signed char>& layerOf)
 {
+    nLayers = std::min(nLayers, 127); // layerOf holds a byte per point
     layerOf.assign(nPoints, -1);
     for (label p : addr.boundaryPoints) layerOf[p] = 0;
     layers.clear();
@@ -123,7 +124,7 @@ void displacementLayers(const MeshAddressing& addr, label nPoints, int nLayers,
             for (label q : addr.pointPoints[p])
             {
                 if (layerOf[q] >= 0) continue;
-                layerOf[q] = l;
+                layerOf[q] = static_cast<signed char>(l);
                 next.push_back(q);
             }
         }
@@ -141,7 +142,7 @@ void displacementLayers(const MeshAddressing& addr, label nPoints, int nLayers,
 void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
                        const std::vector<char>& fixed,
                        const std::vector<std::vector<label>>& layers,
-                       const std::vector<int>& layerOf, const std::vector<label>& movable,
+                       const std::vector<signed char>& layerOf, const std::vector<label>& movable,
                        std::vector<Point>& trial)
 {
     auto slotOf = [&](label q)
@@ -175,7 +176,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                                  const ProjectionOptions& options, FittingGeometry& geom)
 {
     std::vector<std::vector<label>> layers;
-    std::vector<int> layerOf;
+    std::vector<signed char> layerOf; // a byte per point
     if (options.nDisplacementLayers > 0)
         displacementLayers(addr, mesh.nPoints(), options.nDisplacementLayers, layers, layerOf);
     if (options.stairIterations > 0)
