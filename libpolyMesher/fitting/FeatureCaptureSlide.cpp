@@ -42,29 +42,57 @@ void faceWithPointAt(const PolyMesh& mesh, label f, label p, const Point& x, Poi
     area = sumA < ROOTVSMALL ? Vector(Vector::Zero()) : Vector(0.5 * sumN);
 }
 
+// The faces and cells around a point, gathered once for the several positions tried
+// for it: the faces (ascending), whether each holds the point, each cell's faces as
+// indices into them, and buffers for the figures at one position.
+struct PointStar
+{
+    std::span<const label> cells;
+    std::vector<label> faces;
+    std::vector<char> hasPoint;
+    CsrList cellSlots; // per cell of the point: its faces, as indices into faces
+    std::vector<Point> fc, centre;
+    std::vector<Vector> fa;
+
+    PointStar(const PolyMesh& mesh, const MeshAddressing& addr, label p) : cells(addr.pointCells[p])
+    {
+        for (label c : cells)
+            for (label f : addr.cellFaces[c]) faces.push_back(f);
+        std::sort(faces.begin(), faces.end());
+        faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+        hasPoint.resize(faces.size());
+        for (std::size_t i = 0; i < faces.size(); ++i)
+        {
+            const auto fv = mesh.face(faces[i]);
+            hasPoint[i] = std::find(fv.begin(), fv.end(), p) != fv.end();
+        }
+        for (label c : cells)
+        {
+            for (label f : addr.cellFaces[c])
+                cellSlots.list.push_back(static_cast<label>(
+                    std::lower_bound(faces.begin(), faces.end(), f) - faces.begin()));
+            cellSlots.offsets.push_back(static_cast<label>(cellSlots.list.size()));
+        }
+        fc.resize(faces.size());
+        fa.resize(faces.size());
+        centre.resize(cells.size());
+    }
+};
+
 // The worst non-orthogonality (degrees) of the internal faces of p's cells with p at x,
 // or a value above 180 when a decomposition tet of one of them would fall below
 // min(minTetQuality, its quality now).
 double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
-                        const FittingGeometry& geom, label p, const Point& x, double minTetQuality)
+                        const FittingGeometry& geom, label p, const Point& x, double minTetQuality,
+                        PointStar& star)
 {
-    const auto cells = addr.pointCells[p];
-    // Up to a few hundred faces around a point: small local buffers.
-    std::vector<label> faces;
-    std::vector<Point> fc;
-    std::vector<Vector> fa;
-    auto faceSlot = [&](label f)
-    { return std::lower_bound(faces.begin(), faces.end(), f) - faces.begin(); };
-    for (label c : cells)
-        for (label f : addr.cellFaces[c]) faces.push_back(f);
-    std::sort(faces.begin(), faces.end());
-    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-    fc.resize(faces.size());
-    fa.resize(faces.size());
+    const auto cells = star.cells;
+    const std::vector<label>& faces = star.faces;
+    std::vector<Point>& fc = star.fc;
+    std::vector<Vector>& fa = star.fa;
     for (std::size_t i = 0; i < faces.size(); ++i)
     {
-        const auto fv = mesh.face(faces[i]);
-        if (std::find(fv.begin(), fv.end(), p) != fv.end())
+        if (star.hasPoint[i])
             faceWithPointAt(mesh, faces[i], p, x, fc[i], fa[i]);
         else
         {
@@ -72,19 +100,21 @@ double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
             fa[i] = geom.faceAreas[faces[i]];
         }
     }
-    std::vector<Point> centre(cells.size());
+    std::vector<Point>& centre = star.centre;
     for (std::size_t k = 0; k < cells.size(); ++k)
     {
         const label c = cells[k];
         const auto cf = addr.cellFaces[c];
+        const auto slots = star.cellSlots[static_cast<label>(k)];
         Point est = Point::Zero();
-        for (label f : cf) est += fc[faceSlot(f)];
+        for (label i : slots) est += fc[i];
         est /= static_cast<double>(cf.size());
         double sumV = 0.0;
         Point sumVc = Point::Zero();
-        for (label f : cf)
+        for (std::size_t j = 0; j < cf.size(); ++j)
         {
-            const auto i = faceSlot(f);
+            const label f = cf[j];
+            const label i = slots[j];
             double v3 = fa[i].dot(fc[i] - est);
             if (mesh.owner[f] != c) v3 = -v3;
             sumV += v3;
@@ -94,9 +124,10 @@ double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
         // Decomposition tets (face centre, edge, cell centre).
         double minV = GREAT, sumAbs = 0.0;
         label nTets = 0;
-        for (label f : cf)
+        for (std::size_t jf = 0; jf < cf.size(); ++jf)
         {
-            const auto i = faceSlot(f);
+            const label f = cf[jf];
+            const label i = slots[jf];
             const double sign = mesh.owner[f] == c ? -1.0 : 1.0;
             const auto fv = mesh.face(f);
             const Vector dc = centre[k] - fc[i];
@@ -206,9 +237,10 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
                                   // order.
                                   const double lo = sPrev + 0.2 * (s0 - sPrev);
                                   const double hi = sNext - 0.2 * (sNext - s0);
+                                  PointStar star(mesh, addr, p);
                                   const double now =
                                       worstWithPointAt(mesh, addr, geom, p, mesh.points[p],
-                                                       options.safe.minTetQuality);
+                                                       options.safe.minTetQuality, star);
                                   double bestWorst = now;
                                   const double h = options.stepSize * size[p];
                                   for (int k = -options.nCandidates; k <= options.nCandidates; ++k)
@@ -217,8 +249,8 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
                                       const double sk = s0 + k * h;
                                       if (sk <= lo || sk >= hi) continue;
                                       const Point x = curve.at(sk);
-                                      const double w = worstWithPointAt(mesh, addr, geom, p, x,
-                                                                        options.safe.minTetQuality);
+                                      const double w = worstWithPointAt(
+                                          mesh, addr, geom, p, x, options.safe.minTetQuality, star);
                                       if (w < bestWorst - options.minGain)
                                       {
                                           bestWorst = w;
