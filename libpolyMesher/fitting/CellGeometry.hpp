@@ -48,6 +48,11 @@ struct PointJournal
         points.push_back(p);
         start.push_back(x);
     }
+    // Every recorded point back at its start position.
+    void restore(std::vector<Point>& positions) const
+    {
+        for (std::size_t i = 0; i < points.size(); ++i) positions[points[i]] = start[i];
+    }
 };
 
 // Face centres and areas and the shape of every cell for one set of point positions. The

@@ -134,25 +134,16 @@ struct RegionProjector
 {
     const NearestSurface& surface;
     const std::vector<label>& triangleRegion;
-    // By boundary point (index into boundaryPoints, ascending): only they have a region.
-    const std::vector<label>& boundaryPoints;
+    const MeshAddressing& addr;
+    // By boundary point (index into addr.boundaryPoints): only they have a region.
     std::vector<label> pointRegion;  // noLabel: any region (not known or on a chain)
     std::vector<label> homeTriangle; // noLabel: none
-
-    // Index of p in boundaryPoints, noLabel if p is not a boundary point.
-    label slot(label p) const
-    {
-        const auto it = std::lower_bound(boundaryPoints.begin(), boundaryPoints.end(), p);
-        return it != boundaryPoints.end() && *it == p
-                   ? static_cast<label>(it - boundaryPoints.begin())
-                   : noLabel;
-    }
 
     Point project(label p, const Point& x) const
     {
         const NearestHit hit = surface.nearest(x);
         if (!hit.hit()) return x;
-        const label b = slot(p);
+        const label b = addr.boundarySlot(p);
         const label r = b == noLabel ? noLabel : pointRegion[b];
         if (r == noLabel || triangleRegion[hit.triangle] == r) return hit.point;
         const label t = homeTriangle[b];
@@ -485,8 +476,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     // The regions on the mesh: the boundary faces joined across edges that are not on a
     // chain, each part taking the region most of its faces are nearest to.
     const std::size_t nBP = addr.boundaryPoints.size();
-    RegionProjector onRegion{surface, sf.triangleRegion, addr.boundaryPoints,
-                             std::vector<label>(nBP, noLabel), std::vector<label>(nBP, noLabel)};
+    RegionProjector onRegion{surface, sf.triangleRegion, addr, std::vector<label>(nBP, noLabel),
+                             std::vector<label>(nBP, noLabel)};
     {
         std::vector<std::pair<label, label>> chainEdges;
         for (const std::vector<label>& chain : mc.chains)

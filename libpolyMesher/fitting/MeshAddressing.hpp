@@ -110,6 +110,8 @@ struct MeshAddressing
     std::vector<label> boundaryPoints; // ascending
 
     explicit MeshAddressing(const PolyMesh& mesh);
+    // Index of p in boundaryPoints, noLabel if p is not a boundary point.
+    label boundarySlot(label p) const { return pointBoundaryFaces.slot(p); }
     // pointPoints refers to the members above.
     MeshAddressing(const MeshAddressing&) = delete;
     MeshAddressing& operator=(const MeshAddressing&) = delete;

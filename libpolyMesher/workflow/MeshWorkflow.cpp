@@ -98,8 +98,7 @@ struct MorphedTemplate
             fatal("runMeshWorkflow: boundary fitting changed the internal faces or the points "
                   "of the mesh; the morphed template cannot be restored");
         }
-        for (std::size_t i = 0; i < points.points.size(); ++i)
-            mesh.points[points.points[i]] = points.start[i];
+        points.restore(mesh.points);
         points = PointJournal(0);
         mesh.faceOffsets.resize(nInternalFaces);
         mesh.faceOffsets.insert(mesh.faceOffsets.end(), boundaryOffsets.begin(),

@@ -107,9 +107,7 @@ TEST(Fidelity, TemplateJournalRestoresTheTemplate)
     EXPECT_GT(nMoved, 0);
     ASSERT_EQ(journal.points.size(), journal.start.size());
     for (std::size_t i = 0; i < journal.points.size(); ++i)
-    {
         EXPECT_EQ(journal.start[i], before[journal.points[i]]);
-        m.points[journal.points[i]] = journal.start[i];
-    }
+    journal.restore(m.points);
     EXPECT_EQ(m.points, before);
 }

@@ -226,7 +226,7 @@ TEST(PolyDualUtility, SharedCaseTemplates)
     const fs::path cases = fs::path(PM_SHARED_DIR) / "cases";
     if (!haveOpenFoam()) GTEST_SKIP() << "OpenFOAM checkMesh not installed";
     if (!fs::exists(cases)) GTEST_SKIP() << "no " << cases;
-    if (!fs::exists(binDir / "octreeMesh")) GTEST_SKIP() << "octreeMesh not built yet";
+    ASSERT_TRUE(fs::exists(binDir / "octreeMesh")) << "octreeMesh not built";
     const char* only = std::getenv("PM_POLYDUAL_CASES"); // e.g. "cutCubeOctree" to limit
     int done = 0;
     for (const auto& entry : fs::directory_iterator(cases))

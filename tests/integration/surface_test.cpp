@@ -277,7 +277,7 @@ TEST(SurfaceIntegration, surfaceFeatureConvertReadsOurEdgeMesh)
     if (!haveOpenFoam("surfaceFeatureConvert"))
         GTEST_SKIP() << "OpenFOAM's surfaceFeatureConvert is not installed";
     const fs::path tool = fs::path(PM_BIN_DIR) / "surfaceFeatureEdges";
-    if (!fs::exists(tool)) GTEST_SKIP() << "surfaceFeatureEdges not built";
+    ASSERT_TRUE(fs::exists(tool)) << tool << " not built";
     const fs::path file = casesDir() / "cutCubeOctree" / "geom1.stl";
     if (!fs::exists(file)) GTEST_SKIP() << "shared cases absent";
 
@@ -376,7 +376,7 @@ TEST(SurfaceIntegration, compressedTutorialSurfacesAgreeWithOpenFoam)
 TEST(SurfaceIntegration, surfaceFeatureEdgesTakesTheAngleFromOptionThenMeshDict)
 {
     const fs::path tool = fs::path(PM_BIN_DIR) / "surfaceFeatureEdges";
-    if (!fs::exists(tool)) GTEST_SKIP() << "surfaceFeatureEdges not built";
+    ASSERT_TRUE(fs::exists(tool)) << tool << " not built";
     const fs::path file = casesDir() / "elbow_90degree" / "elbow_90degree.stl";
     if (!fs::exists(file)) GTEST_SKIP() << "shared cases absent";
     const TriSurface s = readSurface(file);
@@ -431,7 +431,7 @@ TEST(SurfaceIntegration, surfaceCheckUtilityReportAgreesWithOpenFoam)
     if (!haveOpenFoam("surfaceCheck")) GTEST_SKIP() << "OpenFOAM's surfaceCheck is not installed";
     const fs::path ours = fs::path(PM_BIN_DIR) / "surfaceCheck";
     const fs::path features = fs::path(PM_BIN_DIR) / "surfaceFeatureEdges";
-    if (!fs::exists(ours) || !fs::exists(features)) GTEST_SKIP() << "utilities not built";
+    ASSERT_TRUE(fs::exists(ours) && fs::exists(features)) << "utilities not built";
     const auto files = sharedStls();
     if (files.empty()) GTEST_SKIP() << "shared cases absent";
     for (const fs::path& file : {files.front(), files.back()})
@@ -504,7 +504,7 @@ TEST(SurfaceIntegration, surfaceCheckUtilityReportAgreesWithOpenFoam)
 TEST(SurfaceIntegration, malformedSurfaceStopsTheUtilitiesNamingFileAndPlace)
 {
     const fs::path tool = fs::path(PM_BIN_DIR) / "surfaceCheck";
-    if (!fs::exists(tool)) GTEST_SKIP() << "surfaceCheck not built";
+    ASSERT_TRUE(fs::exists(tool)) << tool << " not built";
     const fs::path dir = scratch("malformed");
     TriSurface cube;
     cube.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
