@@ -1,11 +1,13 @@
 #include "fitting/BoundaryFitter.hpp"
 
+#include <functional>
 #include <iomanip>
 #include <optional>
 #include <ostream>
 
 #include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
+#include "fitting/FittingBand.hpp"
 #include "fitting/PatchAssignment.hpp"
 #include "mesh/SymmetryPlanes.hpp"
 
@@ -32,29 +34,23 @@ void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr,
 }
 } // namespace
 
-BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
-                                 const BoundaryFitterOptions& options, const Dictionary* renameDict)
+namespace
 {
-    BoundaryFitterResult res;
-    Timer total;
-    info() << "Boundary fitting: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
-           << mesh.nBoundaryFaces() << " boundary), " << mesh.nPoints() << " points\n";
+// Every step but the patches, on mesh (the whole mesh or a band of it): faces from
+// boundaryEnd on close a band, and the points marked in fixed never move. names renumbers
+// the points and cells of the release messages to the caller's mesh.
+void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
+               const NearestSurface& surface, const BoundaryFitterOptions& options,
+               PointJournal& templ, const std::function<std::string(const std::string&)>& names,
+               BoundaryFitterResult& res)
+{
     Timer t;
-    // Held only while points move: freed before the patches regroup the boundary faces.
-    std::optional<MeshAddressing> ownAddr(std::in_place, mesh);
-    const MeshAddressing& addr = *ownAddr;
+    const MeshAddressing addr(mesh, boundaryEnd);
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
     // Kept up to date with mesh.points by every step below.
     FittingGeometry geom(mesh, addr);
-    // The template is valid and of good quality: the quality guard falls back on it. The
-    // journal keeps the template positions of the points that move, not of every point.
-    std::optional<PointJournal> ownTemplate;
-    PointJournal& templ =
-        options.templateJournal ? *options.templateJournal : ownTemplate.emplace(mesh.nPoints());
     geom.journals.push_back(&templ);
     logStep("template", mesh, addr, geom, t);
-
-    std::vector<char> fixed(mesh.nPoints(), 0);
     // Every later stage is held to the quality bound relative to where it started: the
     // journal keeps the start positions of the points the stage moves (not of all points).
     std::optional<PointJournal> stageStart;
@@ -75,7 +71,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         stageStart.reset(); // not needed until the next stage
     };
     t.reset();
-    ProjectionResult pr = projectBoundary(mesh, addr, surface, {}, options.projection, geom);
+    ProjectionResult pr = projectBoundary(mesh, addr, surface, fixed, options.projection, geom);
     info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
            << " not on the surface, max distance " << pr.maxDistance << " ("
            << pr.maxRelativeDistance << " of the local size); time in moves " << std::fixed
@@ -105,7 +101,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
         guardStage();
         res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
-        for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
+        for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + names(line));
         info() << "    untangling: " << ur.nBadBefore << " bad cells -> " << ur.nBadAfter << " ("
                << ur.nInvertedAfter << " inverted), " << ur.nMovedPoints << " points moved, "
                << ur.nReleasedBoundaryPoints << " boundary points released\n";
@@ -130,7 +126,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     }
     t.reset();
     const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
-    for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
+    for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + names(line));
     res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
     if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, geom, t);
 
@@ -144,7 +140,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
             info() << "    quality bound held in the stages: " << nStageBlended
                    << " point moves cut back\n";
         res.guard = guardQuality(mesh, addr, templ, options.guard, geom);
-        for (const std::string& line : res.guard.releaseLog) warning("fitBoundary: " + line);
+        for (const std::string& line : res.guard.releaseLog) warning("fitBoundary: " + names(line));
         res.nReleasedBoundaryPoints += res.guard.nReleasedBoundaryPoints;
         info() << "    quality guard: " << res.guard.nBadFacesBefore << " faces above the bound"
                << " (non-orthogonality " << options.guard.maxNonOrtho << ", skewness "
@@ -163,13 +159,62 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
            << res.distance.maxRelativeDistance << ", 99th percentile "
            << res.distance.p99RelativeDistance << "; " << res.distance.nAboveTolerance
            << " points above " << fidelityTolerance << '\n';
+}
+} // namespace
 
-    // The points are where they stay: the connectivity and geometry of the fitting go
-    // before the patch assignment copies the boundary faces.
-    geom = FittingGeometry();
-    ownAddr.reset();
-    std::vector<char>().swap(fixed);
+BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
+                                 const BoundaryFitterOptions& options, const Dictionary* renameDict)
+{
+    BoundaryFitterResult res;
+    Timer total;
+    info() << "Boundary fitting: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
+           << mesh.nBoundaryFaces() << " boundary), " << mesh.nPoints() << " points\n";
+    std::optional<FittingBand> band;
+    if (options.bandDepth > 0)
+    {
+        Timer t;
+        band = fittingBand(mesh, options.bandDepth);
+        if (band)
+        {
+            info() << "    band: " << band->mesh.nCells() << " of " << mesh.nCells()
+                   << " cells within " << options.bandDepth << " edges of the boundary ("
+                   << band->nMovablePoints << " of " << mesh.nPoints()
+                   << " points may move); the figures below are the band's; " << std::fixed
+                   << std::setprecision(2) << t.seconds() << " s\n"
+                   << std::defaultfloat << std::setprecision(6);
+        }
+    }
+    // The template is valid and of good quality: the quality guard falls back on it. The
+    // journal keeps the template positions of the points that move, not of every point.
+    // The connectivity and geometry of the fitting go with fitPoints, before the patch
+    // assignment copies the boundary faces.
+    if (band)
+    {
+        PointJournal templ(band->mesh.nPoints());
+        fitPoints(
+            band->mesh, band->boundaryEnd, std::move(band->frozen), surface, options, templ,
+            [&](const std::string& line) { return band->fullNumbers(line); }, res);
+        res.nBandCells = band->mesh.nCells();
+        band->scatterPoints(mesh);
+        if (options.templateJournal)
+        {
+            for (std::size_t i = 0; i < templ.points.size(); ++i)
+                options.templateJournal->record(band->fullPoint[templ.points[i]], templ.start[i]);
+        }
+        band.reset();
+    }
+    else
+    {
+        std::optional<PointJournal> ownTemplate;
+        PointJournal& templ = options.templateJournal ? *options.templateJournal
+                                                      : ownTemplate.emplace(mesh.nPoints());
+        fitPoints(
+            mesh, -1, std::vector<char>(mesh.nPoints(), 0), surface, options, templ,
+            [](const std::string& line) { return line; }, res);
+        res.nBandCells = mesh.nCells();
+    }
 
+    Timer t;
     if (options.assignPatches)
     {
         t.reset();

@@ -49,12 +49,17 @@ struct BoundaryFitterOptions
     // journal of as many points as the mesh, empty on entry; every move is recorded in it,
     // and it is the last quality guard's reference); else fitBoundary keeps its own.
     PointJournal* templateJournal = nullptr;
+    // Only points within this many face edges of the boundary move (0: any point may), and
+    // the fitting works on the band of cells around them (FittingBand). The fitting's moves
+    // die out within about 20 edges (a sphere in a large box: none beyond 20 of its 41+).
+    int bandDepth = 20;
 };
 
 struct BoundaryFitterResult
 {
     ProjectionResult distance; // after fitting
-    MeshStats stats;
+    MeshStats stats;           // of the cells the fitting worked on (the band, if one)
+    label nBandCells = 0;      // cells the fitting worked on
     FeatureCaptureResult features;
     label nReleasedBoundaryPoints = 0; // by the untangler and the quality guard
     QualityGuardResult guard;

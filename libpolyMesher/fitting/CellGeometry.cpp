@@ -350,7 +350,9 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
             minCos = std::min(minCos, cosine[i]);
             sumCos += cosine[i];
         }
-        for (label i = 0; i < n; ++i) maxSkew = std::max(maxSkew, skewness[i]);
+        // Faces closing a fitting band are not boundary faces of the mesh: left out.
+        for (label i = 0; i < n && f0 + i < addr.boundaryEnd; ++i)
+            maxSkew = std::max(maxSkew, skewness[i]);
     }
     auto deg = [](double c) { return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / pi; };
     st.maxNonOrtho = nI > 0 ? deg(minCos) : 0.0;

@@ -98,7 +98,7 @@ namespace
 {
 // Points within nLayers edges of the seeds, by layer (layerOf: 0 for the seeds, -1
 // elsewhere; the caller resets it). Boundary points join only the first
-// nBoundaryLayers layers and never when held (they stay where they are).
+// nBoundaryLayers layers, and held points never (they stay where they are).
 void neighbourLayers(const MeshAddressing& addr, const std::vector<label>& seeds, int nLayers,
                      int nBoundaryLayers, const std::vector<char>& held,
                      std::vector<std::vector<label>>& layers, std::vector<signed char>& layerOf)
@@ -115,7 +115,7 @@ void neighbourLayers(const MeshAddressing& addr, const std::vector<label>& seeds
             for (label q : addr.pointPoints[p])
             {
                 if (layerOf[q] >= 0) continue;
-                if (addr.isBoundaryPoint[q] && (l > nBoundaryLayers || held[q])) continue;
+                if (held[q] || (addr.isBoundaryPoint[q] && l > nBoundaryLayers)) continue;
                 layerOf[q] = static_cast<signed char>(l);
                 next.push_back(q);
             }
@@ -304,8 +304,9 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     { return target[std::lower_bound(pts.begin(), pts.end(), p) - pts.begin()]; };
     std::vector<signed char> layerOf(mesh.nPoints(), -1);
     std::vector<std::vector<label>> layers;
-    // Only the interior is smoothed (it makes room).
-    std::vector<char> still(mesh.nPoints(), 0);
+    // Only the interior is smoothed (it makes room), and not its held points (a fitting
+    // band's frozen points).
+    std::vector<char> still = held;
     for (label p : addr.boundaryPoints) still[p] = 1;
     SmootherOptions so;
     so.nIterations = 2;
@@ -409,7 +410,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     co.maxSnapDistance = options.maxSnapDistance;
     // Regions seen by each boundary point (its faces' nearest triangles).
     const label nI = mesh.nInternalFaces();
-    const label nBF = mesh.nBoundaryFaces();
+    const label nBF = addr.boundaryEnd - nI; // the fitted boundary faces
     std::vector<label> faceRegion(nBF, 0), faceTriangle(nBF, noLabel);
     tbb::parallel_for(label(0), nBF,
                       [&](label b)

@@ -44,12 +44,14 @@ void buildCsr(label nRows, const ForEachPair& forEachPair, CsrList& out)
 }
 } // namespace
 
-MeshAddressing::MeshAddressing(const PolyMesh& mesh)
+MeshAddressing::MeshAddressing(const PolyMesh& mesh, label fittedEnd)
 {
     mesh.cellFaces(cellFaces.offsets, cellFaces.list);
     const label nP = mesh.nPoints();
     const label nF = mesh.nFaces();
     const label nI = mesh.nInternalFaces();
+    boundaryEnd = fittedEnd < 0 ? nF : fittedEnd;
+    const label nB = boundaryEnd; // end of the fitted boundary faces
 
     buildCsr(
         nP,
@@ -91,7 +93,7 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
         buildCsr(nP, edgePairs(0, nF), all);
         std::vector<char> near(nP, 0);
         std::vector<label> front, next;
-        for (label f = nI; f < nF; ++f)
+        for (label f = nI; f < nB; ++f)
         {
             for (label v : mesh.face(f))
             {
@@ -144,7 +146,7 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
         nP,
         [&](const auto& emit)
         {
-            for (label f = nI; f < nF; ++f)
+            for (label f = nI; f < nB; ++f)
             {
                 for (label v : mesh.face(f)) emit(v, f);
             }
@@ -174,7 +176,7 @@ MeshAddressing::MeshAddressing(const PolyMesh& mesh)
         from = CsrList();
     };
     keepBoundaryRows(full, pointBoundaryFaces);
-    buildCsr(nP, edgePairs(nI, nF), full);
+    buildCsr(nP, edgePairs(nI, nB), full);
     keepBoundaryRows(full, boundaryPointPoints);
 }
 

@@ -108,8 +108,12 @@ struct MeshAddressing
     SparseCsrList boundaryPointPoints;
     std::vector<char> isBoundaryPoint;
     std::vector<label> boundaryPoints; // ascending
+    // Faces [nInternalFaces, boundaryEnd) are the boundary the fitting fits; faces after it
+    // close a band cut out of a larger mesh (FittingBand): they and their points stay put.
+    label boundaryEnd = 0;
 
-    explicit MeshAddressing(const PolyMesh& mesh);
+    // boundaryEnd < 0: every boundary face of the mesh is fitted.
+    explicit MeshAddressing(const PolyMesh& mesh, label boundaryEnd = -1);
     // Index of p in boundaryPoints, noLabel if p is not a boundary point.
     label boundarySlot(label p) const { return pointBoundaryFaces.slot(p); }
     // pointPoints refers to the members above.

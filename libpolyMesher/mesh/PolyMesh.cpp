@@ -53,4 +53,26 @@ void PolyMesh::cellFaces(std::vector<label>& cellFaceOffsets,
         if (f < nI) cellFaceList[fill[neighbour[f]]++] = f;
     }
 }
+
+void PolyMesh::cellFaces(std::vector<label>& cellFaceOffsets, std::vector<label>& cellFaceList,
+                         const std::vector<char>& selected) const
+{
+    const label nC = nCells();
+    const label nF = nFaces();
+    const label nI = nInternalFaces();
+    cellFaceOffsets.assign(nC + 1, 0);
+    for (label f = 0; f < nF; ++f)
+    {
+        if (selected[owner[f]]) ++cellFaceOffsets[owner[f] + 1];
+        if (f < nI && selected[neighbour[f]]) ++cellFaceOffsets[neighbour[f] + 1];
+    }
+    for (label c = 0; c < nC; ++c) cellFaceOffsets[c + 1] += cellFaceOffsets[c];
+    cellFaceList.resize(cellFaceOffsets[nC]);
+    std::vector<label> fill(cellFaceOffsets.begin(), cellFaceOffsets.end() - 1);
+    for (label f = 0; f < nF; ++f)
+    {
+        if (selected[owner[f]]) cellFaceList[fill[owner[f]]++] = f;
+        if (f < nI && selected[neighbour[f]]) cellFaceList[fill[neighbour[f]]++] = f;
+    }
+}
 } // namespace pm

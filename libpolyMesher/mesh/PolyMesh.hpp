@@ -70,6 +70,10 @@ public:
     // Cell-to-face addressing in CSR form (cellFaces[cellFaceOffsets[c]..[c+1]]),
     // built on demand; faces in increasing order.
     void cellFaces(std::vector<label>& cellFaceOffsets, std::vector<label>& cellFaceList) const;
+    // The same for the cells marked in selected only (by cell); other rows are empty. The
+    // morph needs the boundary cells' faces alone, a tenth of the full table.
+    void cellFaces(std::vector<label>& cellFaceOffsets, std::vector<label>& cellFaceList,
+                   const std::vector<char>& selected) const;
 
 private:
     label nCells_ = 0;

@@ -548,12 +548,18 @@ PassResult runPass(const PolyMesh& in, const std::vector<label>& cfStart,
 void findBadCells(const PolyMesh& m, const std::vector<char>& merged, double maxWarp,
                   std::vector<label>& bad, label& multiContacts, double& worstKept)
 {
-    std::vector<label> cfStart, cf;
-    m.cellFaces(cfStart, cf);
     std::vector<label> cells;
     for (label f = m.nInternalFaces(); f < m.nFaces(); ++f)
     {
         if (merged[f] && (cells.empty() || cells.back() != m.owner[f])) cells.push_back(m.owner[f]);
+    }
+    // Faces of the cells with a merged face only: this runs while the dual and the morphed
+    // mesh are both held, the morph's memory peak.
+    std::vector<label> cfStart, cf;
+    {
+        std::vector<char> selected(m.nCells(), 0);
+        for (label c : cells) selected[c] = 1;
+        m.cellFaces(cfStart, cf, selected);
     }
     const label nC = static_cast<label>(cells.size());
     std::vector<char> isBad(nC, 0);
@@ -678,8 +684,13 @@ PolyMesh morphBoundary(const PolyMesh& mesh, const BoundaryMorphOptions& options
     std::sort(boundaryCells.begin(), boundaryCells.end());
     boundaryCells.erase(std::unique(boundaryCells.begin(), boundaryCells.end()),
                         boundaryCells.end());
+    // The merger reads the faces of boundary cells only.
     std::vector<label> cfStart, cf;
-    mesh.cellFaces(cfStart, cf);
+    {
+        std::vector<char> selected(mesh.nCells(), 0);
+        for (label c : boundaryCells) selected[c] = 1;
+        mesh.cellFaces(cfStart, cf, selected);
+    }
 
     std::vector<char> allowed(mesh.nCells(), 1);
     PassResult res;
@@ -690,6 +701,7 @@ PolyMesh morphBoundary(const PolyMesh& mesh, const BoundaryMorphOptions& options
     while (true)
     {
         ++pass;
+        res = PassResult(); // the last pass's mesh goes before the next is made
         res = runPass(mesh, cfStart, cf, facePatch, boundaryCells, allowed, options);
         std::vector<label> bad;
         findBadCells(res.mesh, res.merged, options.maxWarpAngle, bad, contacts, worst);

@@ -37,6 +37,7 @@ PolyMesh dualAndMorph(const TetMesh& tm, const PolyDualOptions& dualOptions,
                   " internal vertices of the tet mesh had to be peeled, no cell has a single "
                   "boundary face: the domain is nowhere thicker than about two cells (refine it)");
         }
+        result = PolyMesh(); // the last round's result is not held beside the new dual
         const PolyMesh dual = polyDual(tm, dualOpts, &s.dual);
         const bool last = !options.peel || round >= options.maxRounds;
         BoundaryMorphOptions mo = options.morph;

@@ -1,0 +1,220 @@
+#include "fitting/FittingBand.hpp"
+
+#include <atomic>
+#include <cctype>
+#include <stdexcept>
+
+#include <tbb/parallel_for.h>
+
+namespace pm
+{
+std::vector<unsigned char> boundaryEdgeDistance(const PolyMesh& mesh, unsigned char cap)
+{
+    std::vector<unsigned char> dist(mesh.nPoints(), cap);
+    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
+    {
+        for (label v : mesh.face(f)) dist[v] = 0;
+    }
+    // Relax every face edge until nothing changes: each pass carries distances along the
+    // edges in whatever order the threads take the faces, but the fixed point is the
+    // exact edge distance (capped), so the result does not depend on that order.
+    for (bool changed = true; changed;)
+    {
+        std::atomic<bool> any{false};
+        tbb::parallel_for(tbb::blocked_range<label>(0, mesh.nFaces(), 4096),
+                          [&](const tbb::blocked_range<label>& r)
+                          {
+                              bool local = false;
+                              for (label f = r.begin(); f < r.end(); ++f)
+                              {
+                                  const auto fv = mesh.face(f);
+                                  const std::size_t n = fv.size();
+                                  for (std::size_t i = 0; i < n; ++i)
+                                  {
+                                      std::atomic_ref<unsigned char> a(dist[fv[i]]);
+                                      std::atomic_ref<unsigned char> b(
+                                          dist[fv[i + 1 == n ? 0 : i + 1]]);
+                                      const unsigned char da = a.load(std::memory_order_relaxed);
+                                      const unsigned char db = b.load(std::memory_order_relaxed);
+                                      if (da + 1 < db)
+                                      {
+                                          b.store(da + 1, std::memory_order_relaxed);
+                                          local = true;
+                                      }
+                                      else if (db + 1 < da)
+                                      {
+                                          a.store(db + 1, std::memory_order_relaxed);
+                                          local = true;
+                                      }
+                                  }
+                              }
+                              if (local) any.store(true, std::memory_order_relaxed);
+                          });
+        changed = any.load();
+    }
+    return dist;
+}
+
+std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth)
+{
+    if (depth < 1 || depth > 250) throw std::invalid_argument("fittingBand: depth out of range");
+    const label nP = mesh.nPoints();
+    const label nF = mesh.nFaces();
+    const label nI = mesh.nInternalFaces();
+    const label nC = mesh.nCells();
+    const unsigned char cap = static_cast<unsigned char>(depth + 1);
+    const std::vector<unsigned char> dist = boundaryEdgeDistance(mesh, cap);
+
+    // 1: a cell with a movable point; 2: the ring around those cells.
+    std::vector<unsigned char> cellKind(nC, 0);
+    for (label f = 0; f < nF; ++f)
+    {
+        bool movable = false;
+        for (label v : mesh.face(f)) movable = movable || dist[v] <= depth;
+        if (!movable) continue;
+        cellKind[mesh.owner[f]] = 1;
+        if (f < nI) cellKind[mesh.neighbour[f]] = 1;
+    }
+    for (label f = 0; f < nI; ++f)
+    {
+        const label o = mesh.owner[f], n = mesh.neighbour[f];
+        if (cellKind[o] == 1 && cellKind[n] == 0) cellKind[n] = 2;
+        if (cellKind[n] == 1 && cellKind[o] == 0) cellKind[o] = 2;
+    }
+    std::vector<label> bandCell(nC, noLabel);
+    FittingBand band;
+    band.depth = depth;
+    band.nFullCells = nC;
+    for (label c = 0; c < nC; ++c)
+    {
+        if (cellKind[c] == 0) continue;
+        bandCell[c] = static_cast<label>(band.fullCell.size());
+        band.fullCell.push_back(c);
+    }
+    if (static_cast<label>(band.fullCell.size()) == nC) return std::nullopt;
+    std::vector<unsigned char>().swap(cellKind);
+
+    // Faces: internal faces of the band in the full mesh's (upper-triangular) order, which a
+    // renumbering that keeps the cell order keeps; the boundary; then the band's edge.
+    std::vector<label> bandPointOf(nP, noLabel);
+    auto markPoints = [&](label f)
+    {
+        for (label v : mesh.face(f)) bandPointOf[v] = 0;
+    };
+    label nBandInternal = 0, nEdge = 0;
+    std::size_t nVertices = 0;
+    for (label f = 0; f < nI; ++f)
+    {
+        const bool o = bandCell[mesh.owner[f]] != noLabel;
+        const bool n = bandCell[mesh.neighbour[f]] != noLabel;
+        if (!o && !n) continue;
+        (o && n ? nBandInternal : nEdge) += 1;
+        nVertices += mesh.faceSize(f);
+        markPoints(f);
+    }
+    for (label f = nI; f < nF; ++f)
+    {
+        nVertices += mesh.faceSize(f);
+        markPoints(f);
+    }
+    for (label p = 0; p < nP; ++p)
+    {
+        if (bandPointOf[p] == noLabel) continue;
+        bandPointOf[p] = static_cast<label>(band.fullPoint.size());
+        band.fullPoint.push_back(p);
+    }
+
+    PolyMesh& m = band.mesh;
+    const label nBandFaces = nBandInternal + (nF - nI) + nEdge;
+    m.points.resize(band.fullPoint.size());
+    band.frozen.resize(band.fullPoint.size());
+    for (std::size_t i = 0; i < band.fullPoint.size(); ++i)
+    {
+        m.points[i] = mesh.points[band.fullPoint[i]];
+        band.frozen[i] = dist[band.fullPoint[i]] > depth;
+        band.nMovablePoints += !band.frozen[i];
+    }
+    m.faceOffsets.reserve(nBandFaces + 1);
+    m.faceVertices.reserve(nVertices);
+    m.owner.reserve(nBandFaces);
+    m.neighbour.reserve(nBandInternal);
+    auto addFace = [&](label f, bool reversed, label own)
+    {
+        const auto fv = mesh.face(f);
+        m.faceVertices.push_back(bandPointOf[fv[0]]);
+        for (std::size_t i = 1; i < fv.size(); ++i)
+            m.faceVertices.push_back(bandPointOf[fv[reversed ? fv.size() - i : i]]);
+        m.faceOffsets.push_back(static_cast<label>(m.faceVertices.size()));
+        m.owner.push_back(own);
+    };
+    for (label f = 0; f < nI; ++f)
+    {
+        const label o = bandCell[mesh.owner[f]], n = bandCell[mesh.neighbour[f]];
+        if (o == noLabel || n == noLabel) continue;
+        addFace(f, false, o);
+        m.neighbour.push_back(n);
+    }
+    for (label f = nI; f < nF; ++f) addFace(f, false, bandCell[mesh.owner[f]]);
+    band.boundaryEnd = static_cast<label>(m.owner.size());
+    for (label f = 0; f < nI; ++f)
+    {
+        const label o = bandCell[mesh.owner[f]], n = bandCell[mesh.neighbour[f]];
+        if ((o == noLabel) == (n == noLabel)) continue;
+        // The edge faces point out of the band, as boundary faces do.
+        if (o != noLabel)
+            addFace(f, false, o);
+        else
+            addFace(f, true, n);
+    }
+    m.setNCells(static_cast<label>(band.fullCell.size()));
+    for (const Patch& p : mesh.patches)
+    {
+        Patch q = p;
+        q.start = p.start - nI + nBandInternal;
+        m.patches.push_back(q);
+    }
+    Patch edge;
+    edge.name = FittingBand::bandPatchName;
+    edge.start = band.boundaryEnd;
+    edge.size = nEdge;
+    m.patches.push_back(edge);
+    return band;
+}
+
+void FittingBand::scatterPoints(PolyMesh& full) const
+{
+    tbb::parallel_for(std::size_t(0), fullPoint.size(),
+                      [&](std::size_t i) { full.points[fullPoint[i]] = mesh.points[i]; });
+}
+
+std::string FittingBand::fullNumbers(const std::string& message) const
+{
+    std::string out;
+    std::size_t i = 0;
+    while (i < message.size())
+    {
+        const bool isPoint = message.compare(i, 6, "point ") == 0;
+        const bool isCell = message.compare(i, 5, "cell ") == 0;
+        const bool wordStart = i == 0 || !std::isalpha(static_cast<unsigned char>(message[i - 1]));
+        if (!(isPoint || isCell) || !wordStart)
+        {
+            out += message[i++];
+            continue;
+        }
+        const std::size_t numberStart = i + (isPoint ? 6 : 5);
+        std::size_t j = numberStart;
+        while (j < message.size() && std::isdigit(static_cast<unsigned char>(message[j]))) ++j;
+        out.append(message, i, numberStart - i);
+        if (j == numberStart)
+        {
+            i = numberStart;
+            continue;
+        }
+        const label n = static_cast<label>(std::stol(message.substr(numberStart, j - numberStart)));
+        const std::vector<label>& map = isPoint ? fullPoint : fullCell;
+        out += std::to_string(n >= 0 && n < static_cast<label>(map.size()) ? map[n] : n);
+        i = j;
+    }
+    return out;
+}
+} // namespace pm

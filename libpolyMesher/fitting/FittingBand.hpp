@@ -1,0 +1,48 @@
+// FittingBand: the cells the boundary fitting can change, cut out as a mesh of their own,
+// so that the fitting's addressing, geometry and work arrays cover the band along the
+// boundary and not the whole mesh (on a sphere in a large box three quarters of the
+// points never move, and the fitting's arrays were over half of the peak memory).
+//
+// A point is movable when it is at most `depth` face edges from the boundary. The band
+// holds every cell with a movable point (its figures can change) and one ring of cells
+// around them (their centres give the non-orthogonality of the changing cells' faces).
+// The ring's outer faces close the band: they are boundary faces of the band after the
+// real boundary faces ([boundaryEnd, nFaces)), and no point of them moves.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mesh/PolyMesh.hpp"
+
+namespace pm
+{
+struct FittingBand
+{
+    PolyMesh mesh;
+    // Band faces [nInternalFaces, boundaryEnd) are the full mesh's boundary faces, in its
+    // order and patches; the faces after them close the band (patch bandPatchName).
+    label boundaryEnd = 0;
+    std::vector<label> fullPoint; // full-mesh point of each band point, ascending
+    std::vector<label> fullCell;  // full-mesh cell of each band cell, ascending
+    std::vector<char> frozen;     // band points farther than depth edges from the boundary
+    label nMovablePoints = 0;
+    label nFullCells = 0;
+    int depth = 0;
+
+    static constexpr const char* bandPatchName = "fittingBandEdge";
+    // The band's points written back to the full mesh.
+    void scatterPoints(PolyMesh& full) const;
+    // "point N" and "cell N" in a message about the band renumbered to the full mesh.
+    std::string fullNumbers(const std::string& message) const;
+};
+
+// Edge distance of every point from the boundary, capped at cap (0 on the boundary).
+// Deterministic: the fixed point of a relaxation, whatever the thread count.
+std::vector<unsigned char> boundaryEdgeDistance(const PolyMesh& mesh, unsigned char cap);
+
+// The band of points within depth edges of the boundary (1 <= depth <= 250); nullopt when
+// the band would hold every cell (the mesh is fitted as it is).
+std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth);
+} // namespace pm
