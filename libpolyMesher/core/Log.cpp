@@ -104,7 +104,9 @@ std::string formatBytes(std::int64_t bytes)
         ++unit;
     }
     char text[64];
-    std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", value, units[unit]);
+    // Two decimals in GiB: a tenth of a GiB is 50 bytes per cell on a 2 M cell mesh.
+    const char* format = unit == 0 ? "%.0f %s" : unit >= 3 ? "%.2f %s" : "%.1f %s";
+    std::snprintf(text, sizeof text, format, value, units[unit]);
     return text;
 }
 

@@ -360,6 +360,15 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
         },
         1024);
 
+    // From here on the rings need their tets only: 4 bytes per entry, not 8 (the edge table
+    // was the largest array of the dual's memory peak, while the faces are made).
+    std::vector<std::uint32_t> ringTet(entries.size());
+    tbb::parallel_for(std::size_t(0), entries.size(),
+                      [&](std::size_t i)
+                      { ringTet[i] = static_cast<std::uint32_t>(entries[i] & 0xffffffffu); });
+    std::vector<std::uint64_t>().swap(entries);
+    std::vector<label>().swap(bucketStart);
+
     // Dual points: centroids of the tets with at least one internal vertex.
     std::vector<label> dualPointOf(nT, -1);
     label nDualPoints = 0;
@@ -415,7 +424,7 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
         }
         for (label k = 0; k < n; ++k)
         {
-            const label t = static_cast<label>(entries[first + k] & 0xffffffffu);
+            const label t = static_cast<label>(ringTet[first + k]);
             const auto& v = tets[t];
             ts[k] = t;
             cs[k] = ds[k] = -1;
@@ -500,7 +509,7 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
                 Point centre = Point::Zero();
                 for (label k = 0; k < n; ++k)
                 {
-                    centre += mesh.points[dualPointOf[entries[first + k] & 0xffffffffu]];
+                    centre += mesh.points[dualPointOf[ringTet[first + k]]];
                 }
                 centre /= static_cast<double>(n);
                 label patch = -1;

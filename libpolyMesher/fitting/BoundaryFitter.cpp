@@ -190,17 +190,24 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     // assignment copies the boundary faces.
     if (band)
     {
-        PointJournal templ(band->mesh.nPoints());
-        fitPoints(
-            band->mesh, band->boundaryEnd, std::move(band->frozen), surface, options, templ,
-            [&](const std::string& line) { return band->fullNumbers(line); }, res);
-        res.nBandCells = band->mesh.nCells();
-        band->scatterPoints(mesh);
-        if (options.templateJournal)
+        band->releaseFaces(mesh);
         {
-            for (std::size_t i = 0; i < templ.points.size(); ++i)
-                options.templateJournal->record(band->fullPoint[templ.points[i]], templ.start[i]);
+            PointJournal templ(band->mesh.nPoints());
+            fitPoints(
+                band->mesh, band->boundaryEnd, std::move(band->frozen), surface, options, templ,
+                [&](const std::string& line) { return band->fullNumbers(line); }, res);
+            res.nBandCells = band->mesh.nCells();
+            band->scatterPoints(mesh);
+            if (options.templateJournal)
+            {
+                for (std::size_t i = 0; i < templ.points.size(); ++i)
+                    options.templateJournal->record(band->fullPoint[templ.points[i]],
+                                                    templ.start[i]);
+            }
         }
+        // The band's points and the journal go before the full mesh's faces are remade.
+        std::vector<Point>().swap(band->mesh.points);
+        band->restoreFaces(mesh);
         band.reset();
     }
     else

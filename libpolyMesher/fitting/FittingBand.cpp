@@ -187,6 +187,82 @@ void FittingBand::scatterPoints(PolyMesh& full) const
                       [&](std::size_t i) { full.points[fullPoint[i]] = mesh.points[i]; });
 }
 
+namespace
+{
+std::vector<char> cellsIn(const std::vector<label>& cells, label nCells)
+{
+    std::vector<char> in(nCells, 0);
+    for (label c : cells) in[c] = 1;
+    return in;
+}
+} // namespace
+
+void FittingBand::releaseFaces(PolyMesh& full) const
+{
+    const std::vector<char> inBand = cellsIn(fullCell, nFullCells);
+    const label nI = full.nInternalFaces();
+    // In place, in face order: a kept face never moves forward.
+    label nKept = 0;
+    std::size_t o = 0;
+    for (label f = 0; f < nI; ++f)
+    {
+        if (inBand[full.owner[f]] || inBand[full.neighbour[f]]) continue;
+        const label first = full.faceOffsets[f], last = full.faceOffsets[f + 1];
+        for (label k = first; k < last; ++k) full.faceVertices[o++] = full.faceVertices[k];
+        full.faceOffsets[++nKept] = static_cast<label>(o);
+    }
+    full.faceOffsets.resize(nKept + 1);
+    full.faceOffsets.shrink_to_fit();
+    full.faceVertices.resize(o);
+    full.faceVertices.shrink_to_fit();
+}
+
+void FittingBand::restoreFaces(PolyMesh& full) const
+{
+    const std::vector<char> inBand = cellsIn(fullCell, nFullCells);
+    const label nI = full.nInternalFaces();
+    const label nF = full.nFaces();
+    const std::vector<label>& bandOffsets = mesh.faceOffsets;
+    std::vector<label> offsets;
+    std::vector<label> vertices;
+    offsets.reserve(nF + 1);
+    vertices.reserve(full.faceVertices.size() + mesh.faceVertices.size());
+    offsets.push_back(0);
+    label kept = 0, internal = 0, edge = boundaryEnd, boundary = mesh.nInternalFaces();
+    auto fromBand = [&](label bf, bool reversed)
+    {
+        const label first = bandOffsets[bf], n = bandOffsets[bf + 1] - first;
+        vertices.push_back(fullPoint[mesh.faceVertices[first]]);
+        for (label i = 1; i < n; ++i)
+            vertices.push_back(fullPoint[mesh.faceVertices[first + (reversed ? n - i : i)]]);
+    };
+    for (label f = 0; f < nF; ++f)
+    {
+        if (f >= nI)
+        {
+            fromBand(boundary++, false);
+        }
+        else
+        {
+            const bool o = inBand[full.owner[f]], n = inBand[full.neighbour[f]];
+            if (o && n)
+                fromBand(internal++, false);
+            else if (o || n)
+                fromBand(edge++, !o); // the band turned it to point out of the band
+            else
+            {
+                const label first = full.faceOffsets[kept], last = full.faceOffsets[kept + 1];
+                vertices.insert(vertices.end(), full.faceVertices.begin() + first,
+                                full.faceVertices.begin() + last);
+                ++kept;
+            }
+        }
+        offsets.push_back(static_cast<label>(vertices.size()));
+    }
+    full.faceOffsets.swap(offsets);
+    full.faceVertices.swap(vertices);
+}
+
 std::string FittingBand::fullNumbers(const std::string& message) const
 {
     std::string out;

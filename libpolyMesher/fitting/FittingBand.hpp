@@ -34,6 +34,12 @@ struct FittingBand
     static constexpr const char* bandPatchName = "fittingBandEdge";
     // The band's points written back to the full mesh.
     void scatterPoints(PolyMesh& full) const;
+    // While the band is fitted the full mesh need not hold the band's faces too (they were
+    // a sixth of the peak on a sphere in a large box): releaseFaces keeps only the faces
+    // between cells outside the band, restoreFaces puts the others back from the band, in
+    // their places and orientation. Owner, neighbour and patches stay as they are.
+    void releaseFaces(PolyMesh& full) const;
+    void restoreFaces(PolyMesh& full) const;
     // "point N" and "cell N" in a message about the band renumbered to the full mesh.
     std::string fullNumbers(const std::string& message) const;
 };

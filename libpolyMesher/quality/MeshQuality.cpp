@@ -1324,13 +1324,32 @@ private:
         return f < nI_ ? cc_[mesh_.neighbour[f]] : nbrCc_[f - nI_];
     }
 
-    // Non-orthogonality (cos), skewness and pyramid errors of every face in one pass.
+    // Non-orthogonality (cos), skewness and pyramid errors of every face in one pass. The
+    // per-face cosines and skewness are held only when the fields are kept; otherwise
+    // the checks work them out again chunk by chunk (the same arithmetic), as two arrays
+    // per face were a tenth of the peak memory of polyMesher's last check on large meshes.
     std::vector<scalar> ortho_, skew_;
     std::vector<char> pyrErr_;
+    scalar orthoOf(label f) const
+    {
+        if (!internalOrCoupled(f)) return 1.0;
+        const Vector d = neighbourCentre(f) - cc_[mesh_.owner[f]];
+        const Vector& s = fa_[f];
+        return dotOf(d, s) / (magOf(d) * magOf(s) + ROOTVSMALL);
+    }
+    scalar skewOf(label f) const
+    {
+        const Point& own = cc_[mesh_.owner[f]];
+        return internalOrCoupled(f) ? faceSkew(f, own, neighbourCentre(f))
+                                    : boundaryFaceSkew(f, own);
+    }
     void faceFigures()
     {
-        ortho_.assign(nF_, 1.0);
-        skew_.resize(nF_);
+        if (opt_.keepFields)
+        {
+            ortho_.assign(nF_, 1.0);
+            skew_.resize(nF_);
+        }
         pyrErr_.resize(nF_);
         parallelRange(nF_, 4096,
                       [&](label b, label e)
@@ -1341,21 +1360,39 @@ private:
                               const Vector& s = fa_[f];
                               const scalar ownPyr = dotOf(s, fc_[f] - own) / 3.0;
                               char nBad = ownPyr < -SMALL;
-                              if (internalOrCoupled(f))
-                              {
-                                  const Point& nei = neighbourCentre(f);
-                                  const Vector d = nei - own;
-                                  ortho_[f] = dotOf(d, s) / (magOf(d) * magOf(s) + ROOTVSMALL);
-                                  skew_[f] = faceSkew(f, own, nei);
-                                  if (f < nI_) nBad += dotOf(s, nei - fc_[f]) / 3.0 < -SMALL;
-                              }
-                              else
-                              {
-                                  skew_[f] = boundaryFaceSkew(f, own);
-                              }
+                              if (f < nI_)
+                                  nBad += dotOf(s, cc_[mesh_.neighbour[f]] - fc_[f]) / 3.0 < -SMALL;
                               pyrErr_[f] = nBad;
+                              if (opt_.keepFields)
+                              {
+                                  ortho_[f] = orthoOf(f);
+                                  skew_[f] = skewOf(f);
+                              }
                           }
                       });
+    }
+    // Calls use(f, value) for every face in face order, value from the held array or
+    // worked out by figure(f) in parallel chunks.
+    template <class Figure, class Use>
+    void eachFaceFigure(const std::vector<scalar>& held, Figure&& figure, Use&& use) const
+    {
+        if (!held.empty())
+        {
+            for (label f = 0; f < nF_; ++f) use(f, held[f]);
+            return;
+        }
+        constexpr label chunk = label(1) << 16;
+        std::vector<scalar> value(std::min(chunk, nF_));
+        for (label f0 = 0; f0 < nF_; f0 += chunk)
+        {
+            const label n = std::min(chunk, nF_ - f0);
+            parallelRange(n, 4096,
+                          [&](label b, label e)
+                          {
+                              for (label i = b; i < e; ++i) value[i] = figure(f0 + i);
+                          });
+            for (label i = 0; i < n; ++i) use(f0 + i, value[i]);
+        }
     }
 
     void orthogonality()
@@ -1365,23 +1402,25 @@ private:
         scalar minDDotS = GREAT, sumDDotS = 0;
         label nSummed = 0;
         std::vector<label> set;
-        for (label f = 0; f < nF_; ++f)
-        {
-            if (ortho[f] < severe)
+        eachFaceFigure(
+            ortho_, [&](label f) { return orthoOf(f); },
+            [&](label f, scalar cosine)
             {
-                if (ortho[f] > SMALL)
-                    ++r_.nSevereNonOrth;
-                else
-                    ++r_.nNonOrthErrors;
-                set.push_back(f);
-            }
-            if (internalOrMasterFlag_[f])
-            {
-                minDDotS = std::min(minDDotS, ortho[f]);
-                sumDDotS += ortho[f];
-                ++nSummed;
-            }
-        }
+                if (cosine < severe)
+                {
+                    if (cosine > SMALL)
+                        ++r_.nSevereNonOrth;
+                    else
+                        ++r_.nNonOrthErrors;
+                    set.push_back(f);
+                }
+                if (internalOrMasterFlag_[f])
+                {
+                    minDDotS = std::min(minDDotS, cosine);
+                    sumDDotS += cosine;
+                    ++nSummed;
+                }
+            });
         if (nSummed > 0)
         {
             r_.haveNonOrth = true;
@@ -1426,15 +1465,17 @@ private:
         std::vector<scalar>& skew = skew_;
         scalar maxSkew = nF_ ? -VGREAT : 0;
         std::vector<label> set;
-        for (label f = 0; f < nF_; ++f)
-        {
-            maxSkew = std::max(maxSkew, skew[f]);
-            if (skew[f] > skewThreshold)
+        eachFaceFigure(
+            skew_, [&](label f) { return skewOf(f); },
+            [&](label f, scalar value)
             {
-                set.push_back(f);
-                if (masterFlag_[f]) ++r_.nHighSkewFaces;
-            }
-        }
+                maxSkew = std::max(maxSkew, value);
+                if (value > skewThreshold)
+                {
+                    set.push_back(f);
+                    if (masterFlag_[f]) ++r_.nHighSkewFaces;
+                }
+            });
         r_.maxSkewness = maxSkew;
         if (r_.nHighSkewFaces) fail("skewness");
         addSet(r_, "skewFaces", MeshSet::Kind::face, set);

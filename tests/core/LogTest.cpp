@@ -16,8 +16,8 @@ TEST(Log, FormatBytes)
     EXPECT_EQ(formatBytes(1024), "1.0 KiB");
     EXPECT_EQ(formatBytes(1536), "1.5 KiB");
     EXPECT_EQ(formatBytes(std::int64_t(5) << 20), "5.0 MiB");
-    EXPECT_EQ(formatBytes(std::int64_t(3) << 30), "3.0 GiB");
-    EXPECT_EQ(formatBytes(std::int64_t(2) << 40), "2.0 TiB");
+    EXPECT_EQ(formatBytes(std::int64_t(3) << 30), "3.00 GiB");
+    EXPECT_EQ(formatBytes(std::int64_t(2) << 40), "2.00 TiB");
 }
 
 TEST(Log, PeakMemoryIsPositive)

@@ -143,6 +143,16 @@ TEST(FittingBand, HoldsTheCellsOfMovablePointsAndOneRingAroundThem)
     EXPECT_LT(worstOpenCell(b), 1e-12);
     for (label f = 0; f < b.nInternalFaces(); ++f) EXPECT_LT(b.owner[f], b.neighbour[f]);
 
+    // The full mesh can give up the band's faces while the band is fitted, and get them back.
+    {
+        PolyMesh split = m;
+        band->releaseFaces(split);
+        EXPECT_LT(split.faceVertices.size(), m.faceVertices.size());
+        band->restoreFaces(split);
+        EXPECT_EQ(split.faceOffsets, m.faceOffsets);
+        EXPECT_EQ(split.faceVertices, m.faceVertices);
+    }
+
     // Writing the band back puts moved points where the band has them.
     PolyMesh full = m;
     FittingBand moved = *band;
