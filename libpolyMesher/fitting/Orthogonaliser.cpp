@@ -107,7 +107,8 @@ bool faceHasPoint(const PolyMesh& mesh, label f, label p)
 }
 
 // The faces around the points that may move; each one's ideal plane (through its centre,
-// normal to the line joining its cell centres; a boundary face's own plane) and weight
+// normal to the line joining its cell centres; a boundary face's own plane; optionally the
+// boundary edges, as the side faces of prism layers to come) and weight
 // are worked out where a point asks for them, from the geometry of the last update: a
 // table of them for every face around the moving points was the fitting's memory peak on
 // a sphere in a large box. Built once per call.
@@ -119,9 +120,82 @@ struct IdealPlanes
     const FittingGeometry* geom = nullptr; // the figures, at the last update
     double badFaceWeight = 0.0;
 
-    IdealPlanes(const PolyMesh& m, const MeshAddressing& addr, const std::vector<label>& points)
-        : mesh(&m)
+    // Boundary edges of the moving boundary points, when they count (edgeWeight > 0): per
+    // moving point, the other end of each edge and the two boundary faces along it.
+    struct BoundaryEdge
     {
+        label other, faceA, faceB;
+    };
+    std::vector<BoundaryEdge> edges;
+    CsrList pointEdges;
+    double edgeWeight = 0.0;
+
+    IdealPlanes(const PolyMesh& m, const MeshAddressing& addr, const std::vector<label>& points,
+                double weightOfEdges, const NearestSurface* surface)
+        : mesh(&m), edgeWeight(weightOfEdges)
+    {
+        // Boundary points off the surface (the projection could not place them), by their
+        // slot in addr.boundaryPoints: their edges do not count, since turning an edge
+        // shortens it, and so the local size their distance is measured against (measured:
+        // without this, 2 more points above the fidelity tolerance on socket and sBend).
+        std::vector<char> offSurface;
+        if (edgeWeight > 0.0 && surface)
+        {
+            const auto& bp = addr.boundaryPoints;
+            offSurface.assign(bp.size(), 0);
+            tbb::parallel_for(std::size_t(0), bp.size(),
+                              [&](std::size_t i)
+                              {
+                                  const label p = bp[i];
+                                  double len = 0.0;
+                                  label n = 0;
+                                  for (label q : addr.boundaryPointPoints[p])
+                                  {
+                                      len += (m.points[q] - m.points[p]).norm();
+                                      ++n;
+                                  }
+                                  if (n == 0) return;
+                                  const double tol = 1e-6 * len / n;
+                                  offSurface[i] =
+                                      surface->nearest(m.points[p]).distanceSqr > tol * tol;
+                              });
+        }
+        if (edgeWeight > 0.0)
+        {
+            pointEdges.offsets.reserve(points.size() + 1);
+            for (label p : points)
+            {
+                const auto bFaces = addr.pointBoundaryFaces[p];
+                for (label f : bFaces)
+                {
+                    const auto fv = m.face(f);
+                    const std::size_t n = fv.size();
+                    for (std::size_t j = 0; j < n; ++j)
+                    {
+                        if (fv[j] != p) continue;
+                        for (label q : {fv[(j + 1) % n], fv[(j + n - 1) % n]})
+                        {
+                            // The other face along p-q; each edge once, from its lower face.
+                            label g = noLabel;
+                            for (label h : bFaces)
+                            {
+                                if (h != f && faceHasPoint(m, h, q)) g = h;
+                            }
+                            if (g == noLabel || g < f) continue;
+                            if (!offSurface.empty() && (offSurface[addr.boundarySlot(p)] ||
+                                                        offSurface[addr.boundarySlot(q)]))
+                                continue;
+                            edges.push_back({q, f, g});
+                        }
+                    }
+                }
+                pointEdges.offsets.push_back(static_cast<label>(edges.size()));
+            }
+        }
+        else
+        {
+            pointEdges.offsets.assign(points.size() + 1, 0);
+        }
         // Each face of a point once: from its owner cell, which holds the point too.
         std::vector<label> pointFaces;
         pointSlots.offsets.reserve(points.size() + 1);
@@ -189,6 +263,30 @@ struct IdealPlanes
             double weight;
             plane(f, normal, weight);
             sum -= weight * ((x - geom->faceCentre(f)).dot(normal)) * normal;
+            wSum += weight;
+        }
+        // A boundary edge stands for the side faces of the prism layers to come: its ideal
+        // line (in the surface) is normal to the line joining its two faces' centres.
+        for (label k = pointEdges.offsets[i]; k < pointEdges.offsets[i + 1]; ++k)
+        {
+            const BoundaryEdge& e = edges[k];
+            const FittingGeometry& g = *geom;
+            Vector n = g.faceAreas[e.faceA] + g.faceAreas[e.faceB];
+            const double magN = n.norm();
+            if (magN < VSMALL) continue;
+            n /= magN;
+            Vector d = g.faceCentre(e.faceB) - g.faceCentre(e.faceA);
+            d -= d.dot(n) * n;
+            const Point& q = mesh->points[e.other];
+            const Vector edge = q - x;
+            const Vector side = edge.cross(n);
+            const double magD = d.norm(), magSide = side.norm();
+            if (magD < VSMALL || magSide < VSMALL) continue;
+            d /= magD;
+            const double cosine = std::abs(d.dot(side)) / magSide;
+            const double weight = edgeWeight * (1.0 + badFaceWeight * (1.0 - cosine));
+            const Point mid = 0.5 * (x + q);
+            sum -= weight * ((x - mid).dot(d)) * d;
             wSum += weight;
         }
         return wSum > 0 ? Vector(sum / wSum) : Vector(Vector::Zero());
@@ -267,7 +365,8 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         for (label c : cells) cellMark[c] = 0;
         std::sort(cells.begin(), cells.end());
     };
-    IdealPlanes planes(mesh, addr, active);
+    IdealPlanes planes(mesh, addr, active, slide ? options.boundaryEdgeWeight : 0.0,
+                       slide ? surface : nullptr);
     // Proposals go in chunks of the active points; only those that move are kept.
     constexpr std::size_t chunk = std::size_t(1) << 16;
     std::vector<Point> chunkTrial(std::min(chunk, active.size()));

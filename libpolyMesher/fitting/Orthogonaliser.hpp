@@ -39,8 +39,19 @@ struct OrthogonaliserOptions
     // Steps shorter than this fraction of the local cell size are not taken.
     double minMove = 2e-3;
     bool slideBoundary = false; // boundary points move tangentially (needs a surface)
+    // With sliding boundary points: weight of a boundary edge, as the side faces of the
+    // prism layers that will stand on it, against a face's (0: edges do not count).
+    // Each layer repeats the surface mesh's own non-orthogonality on its side faces (the line
+    // between two faces' centres against their common edge), so with layers to come the
+    // boundary points also turn their edges normal to it. Points off the surface keep theirs.
+    double boundaryEdgeWeight = 0.0;
     SafeMoveOptions safe;
 };
+
+// The boundary edge weight the workflow gives the fitting's orthogonaliser when layers will
+// be inserted: 0.5 and 1 gave about the same averages on elbow, socket and sBend, 5 made
+// the cells at the wall worse than the side faces gained.
+inline constexpr double layeredBoundaryEdgeWeight = 0.5;
 
 struct OrthogonaliserResult
 {

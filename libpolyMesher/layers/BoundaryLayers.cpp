@@ -141,6 +141,19 @@ BoundaryLayerSettings readBoundaryLayerSettings(const Dictionary& bl,
     return s;
 }
 
+bool asksForLayers(const Dictionary& bl)
+{
+    if (bl.getOrDefault<label>("nLayers", 0) > 0) return true;
+    if (const Dictionary* per = bl.findDict("patchBoundaryLayers"))
+    {
+        for (const Entry& e : per->entries())
+        {
+            if (e.isDict() && e.dict().getOrDefault<label>("nLayers", 0) > 0) return true;
+        }
+    }
+    return false;
+}
+
 PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings& settings,
                               BoundaryLayerStats* statsOut)
 {

@@ -66,6 +66,10 @@ struct BoundaryLayerSettings
 BoundaryLayerSettings readBoundaryLayerSettings(const Dictionary& boundaryLayers,
                                                 const std::vector<Patch>& patches);
 
+// True if the boundaryLayers dictionary asks some patch for layers (nLayers above 0,
+// globally or in patchBoundaryLayers), whatever the patches turn out to be.
+bool asksForLayers(const Dictionary& boundaryLayers);
+
 struct BoundaryLayerStats
 {
     bool inserted = false;

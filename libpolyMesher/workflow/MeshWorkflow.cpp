@@ -226,6 +226,14 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         fitOptions.features.featureAngle = meshDict.getOrDefault<double>("featureAngle", 45.0);
         fitOptions.guard.maxNonOrtho = qualityLimits.maxNonOrthogonality;
         fitOptions.guard.maxSkewness = qualityLimits.maxSkewness;
+        // Layers to come repeat the surface mesh's non-orthogonality on every side face: the
+        // orthogonaliser then weighs the boundary edges too (not without layers: there it
+        // only costs the cells at the wall).
+        if (layerDict && lastStage >= stageIndex("boundaryLayerGeneration") &&
+            asksForLayers(*layerDict))
+        {
+            fitOptions.orthogonaliser.boundaryEdgeWeight = layeredBoundaryEdgeWeight;
+        }
         const SearchNearest nearest(search);
         // The morphed template passes every check; the fitted mesh must too, or the
         // template is what gets written (with the user's patch names), and the log says so.

@@ -225,6 +225,18 @@ TEST(BoundaryLayers, DictionaryAsCfMeshWritesIt)
     EXPECT_TRUE(s.any());
 }
 
+// The fitting weighs the boundary edges when layers will come: asked for globally or by a
+// patch entry, not when every nLayers is 0.
+TEST(BoundaryLayers, AsksForLayers)
+{
+    auto asks = [](const char* text) { return asksForLayers(Dictionary::parse(text, "meshDict")); };
+    EXPECT_TRUE(asks("nLayers 2;"));
+    EXPECT_FALSE(asks("nLayers 0;"));
+    EXPECT_FALSE(asks("thicknessRatio 1.2;"));
+    EXPECT_TRUE(asks("nLayers 0; patchBoundaryLayers { walls { nLayers 3; } }"));
+    EXPECT_FALSE(asks("nLayers 0; patchBoundaryLayers { walls { nLayers 0; } }"));
+}
+
 TEST(BoundaryLayers, BadDictionaryValuesNameTheLine)
 {
     const std::vector<Patch> none;
