@@ -76,9 +76,10 @@ double cosineOf(const Vector& a, const Vector& d)
 }
 
 // Cosine of the non-orthogonality and skewness of every internal face, by checkMesh's
-// definitions.
+// definitions; optionally the skewness of every boundary face too.
 void internalFaceFigures(const PolyMesh& m, const CellFaceAddressing& cells,
-                         std::vector<double>& cosine, std::vector<double>& skewness)
+                         std::vector<double>& cosine, std::vector<double>& skewness,
+                         std::vector<double>* boundarySkewness = nullptr)
 {
     std::vector<Point> fc, cc;
     std::vector<Vector> fa;
@@ -94,6 +95,15 @@ void internalFaceFigures(const PolyMesh& m, const CellFaceAddressing& cells,
                           const Point &co = cc[m.owner[f]], &cn = cc[m.neighbour[f]];
                           cosine[f] = cosineOf(fa[f], cn - co);
                           skewness[f] = faceSkewness(m, f, fc[f], fa[f], co, cn);
+                      });
+    if (!boundarySkewness) return;
+    boundarySkewness->resize(m.nBoundaryFaces());
+    tbb::parallel_for(label(0), m.nBoundaryFaces(),
+                      [&](label b)
+                      {
+                          const label f = nI + b;
+                          (*boundarySkewness)[b] =
+                              boundaryFaceSkewness(m, f, fc[f], fa[f], cc[m.owner[f]]);
                       });
 }
 } // namespace
@@ -523,7 +533,7 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
 
         // Geometry, shrinking the stack where a cell behind the layer comes out inverted.
         // Boundary edges between layered points, to keep neighbouring stacks within a
-        // factor 1.5 of each other (a sudden step skews the faces between them).
+        // factor maxStackRatio of each other (a sudden step skews the faces between them).
         std::vector<std::pair<label, label>> stackEdges;
         for (label b : layeredFaces)
         {
@@ -548,8 +558,8 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             {
                 for (const auto& [a, c] : stackEdges)
                 {
-                    stack[a] = std::min(stack[a], 1.5 * stack[c]);
-                    stack[c] = std::min(stack[c], 1.5 * stack[a]);
+                    stack[a] = std::min(stack[a], settings.maxStackRatio * stack[c]);
+                    stack[c] = std::min(stack[c], settings.maxStackRatio * stack[a]);
                 }
             }
             tbb::parallel_for(
@@ -812,8 +822,8 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         // The cells behind the layer were squeezed towards the inside: lower their
         // non-orthogonality with the prisms held as they are.
         const CellFaceAddressing cells = makeCellFaceAddressing(out);
-        std::vector<double> cosPre, skewPre;
-        internalFaceFigures(out, cells, cosPre, skewPre);
+        std::vector<double> cosPre, skewPre, boundarySkewPre;
+        internalFaceFigures(out, cells, cosPre, skewPre, &boundarySkewPre);
         const std::vector<Point> pre = out.points;
         {
             const MeshAddressing addr(out);
@@ -832,13 +842,26 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         // The orthogonaliser guards the worst face around each point, so a face that was not
         // the worst may still come out beyond the bound: the moved points of its cells go
         // back, until no face is beyond the bound and worse than before.
-        std::vector<double> cosNow, skewNow;
+        std::vector<double> cosNow, skewNow, boundarySkewNow;
         std::vector<char> restore(out.nPoints(), 0);
         for (int round = 0;; ++round)
         {
-            internalFaceFigures(out, cells, cosNow, skewNow);
+            internalFaceFigures(out, cells, cosNow, skewNow, &boundarySkewNow);
             std::fill(restore.begin(), restore.end(), 0);
             label nBad = 0;
+            // A boundary face of a cell behind the layer (where the layer ends) is held to
+            // the skewness bound too: checkMesh's maximum counts it.
+            for (label b = 0; b < out.nBoundaryFaces(); ++b)
+            {
+                if (boundarySkewNow[b] <= std::max(maxSkewness, boundarySkewPre[b]) + 1e-12)
+                    continue;
+                ++nBad;
+                const label c = out.owner[out.nInternalFaces() + b];
+                for (const label* fp = cells.begin(c); fp != cells.end(c); ++fp)
+                {
+                    for (label v : out.face(*fp)) restore[v] = 1;
+                }
+            }
             for (label f = 0; f < out.nInternalFaces(); ++f)
             {
                 const bool bad = (cosNow[f] < std::min(cosLimit, cosPre[f]) - 1e-12) ||

@@ -54,6 +54,11 @@ struct BoundaryLayerSettings
     // of the mean cosine, in which one face at 55 degrees weighs as much as 60 faces at 7;
     // on the shared cases 50 gave lower averages than 60 at about the same coverage.
     double targetNonOrthogonality = 50.0;
+    // Neighbouring stacks (along a boundary edge) stay within this factor of each other's
+    // thickness where one is thinned: 1.2, not 1.5, spreads a thinning over more points in
+    // smaller steps; on elbow, socket and sBend more faces kept their layers and the
+    // average non-orthogonality fell (measured with the boundary edge term of the fitting).
+    double maxStackRatio = 1.2;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
 
