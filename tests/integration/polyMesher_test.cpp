@@ -254,3 +254,57 @@ INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
                          ::testing::Values("cutCubeOctree", "elbow_90degree", "singleOrifice",
                                            "sBendOctree", "socketOctree", "asmoOctree",
                                            "multipleOrifices"));
+
+// Two shared cases with layers, meshed as given: the average non-orthogonality and the
+// layer coverage the boundary edge term of the fitting and the gentler stack thinning
+// brought (session 8: elbow 7.59 -> 7.12 at 77.8 -> 78.3 % coverage, sBend 6.28 -> 5.89 at
+// 91.4 -> 93.6 %). The bounds sit between before and after, so losing the gain fails.
+struct LayeredBound
+{
+    const char* name;
+    double maxAverage;
+    double minCoverage;
+};
+
+void PrintTo(const LayeredBound& b, std::ostream* os)
+{
+    *os << b.name;
+}
+
+class LayeredSharedCase : public ::testing::TestWithParam<LayeredBound>
+{
+};
+
+TEST_P(LayeredSharedCase, AverageNonOrthogonalityAndCoverage)
+{
+    const LayeredBound b = GetParam();
+    const fs::path from = sharedDir / "cases" / b.name;
+    if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
+    if (!haveOpenFoam()) GTEST_SKIP() << "no OpenFOAM checkMesh";
+    const fs::path c = scratchCase(from, b.name);
+    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    const double layered = figure(r.output, "layers on ([0-9]+) boundary faces");
+    const double dropped = figure(r.output, "; ([0-9]+) faces left without layers");
+    ASSERT_GT(layered, 0) << r.output;
+    const double coverage = layered / (layered + dropped);
+    const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + c.string()));
+    EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
+    const double maxNonOrth = figure(check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)");
+    const double avgNonOrth =
+        figure(check.output, "Mesh non-orthogonality Max: [0-9.eE+-]+ average: ([0-9.eE+-]+)");
+    const double maxSkew = figure(check.output, "Max skewness = ([0-9.eE+-]+)");
+    std::cout << "    " << b.name << ": non-orthogonality " << maxNonOrth << " / " << avgNonOrth
+              << ", skewness " << maxSkew << ", layer coverage " << coverage << std::endl;
+    EXPECT_LT(avgNonOrth, b.maxAverage);
+    EXPECT_GE(coverage, b.minCoverage);
+    // meshQualitySettings' defaults (60, 3), which fitting and layers hold the mesh to.
+    EXPECT_LE(maxNonOrth, 60.0);
+    EXPECT_LE(maxSkew, 3.0 + 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, LayeredSharedCase,
+                         ::testing::Values(LayeredBound{"elbow_90degree", 7.35, 0.78},
+                                           LayeredBound{"sBendOctree", 6.1, 0.925}),
+                         [](const ::testing::TestParamInfo<LayeredBound>& i)
+                         { return std::string(i.param.name); });
