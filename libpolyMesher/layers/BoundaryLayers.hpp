@@ -55,10 +55,14 @@ struct BoundaryLayerSettings
     // on the shared cases 50 gave lower averages than 60 at about the same coverage.
     double targetNonOrthogonality = 50.0;
     // Neighbouring stacks (along a boundary edge) stay within this factor of each other's
-    // thickness where one is thinned: 1.2, not 1.5, spreads a thinning over more points in
-    // smaller steps; on elbow, socket and sBend more faces kept their layers and the
-    // average non-orthogonality fell (measured with the boundary edge term of the fitting).
-    double maxStackRatio = 1.2;
+    // thickness. Smaller spreads a thinning over more points in smaller steps: fewer faces
+    // lose their layers and the average non-orthogonality falls, but the stacks get
+    // thinner where the face size changes (measured on elbow, socket, sBend, session 8:
+    // 1.5 -> 1.4 -> 1.2 took elbow's average 7.40 -> 7.32 -> 7.12 and its mean stack
+    // thickness 0.303 -> 0.291 -> 0.236). 1.4: every case kept at least main's coverage
+    // (1.5 lost 21 faces on elbow with the fitting's boundary edge term), for stacks 1 to 4 %
+    // thinner on average.
+    double maxStackRatio = 1.4;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
 
