@@ -54,6 +54,15 @@ struct BoundaryLayerSettings
     // of the mean cosine, in which one face at 55 degrees weighs as much as 60 faces at 7;
     // on the shared cases 50 gave lower averages than 60 at about the same coverage.
     double targetNonOrthogonality = 50.0;
+    // Neighbouring stacks (along a boundary edge) stay within this factor of each other's
+    // thickness. Smaller spreads a thinning over more points in smaller steps: fewer faces
+    // lose their layers and the average non-orthogonality falls, but the stacks get
+    // thinner where the face size changes (measured on elbow, socket, sBend, session 8:
+    // 1.5 -> 1.4 -> 1.2 took elbow's average 7.40 -> 7.32 -> 7.12 and its mean stack
+    // thickness 0.303 -> 0.291 -> 0.236). 1.4: every case kept at least main's coverage
+    // (1.5 lost 21 faces on elbow with the fitting's boundary edge term), for stacks 1 to 4 %
+    // thinner on average.
+    double maxStackRatio = 1.4;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
 
@@ -65,6 +74,10 @@ struct BoundaryLayerSettings
 // patches of mesh. Bad values are fatal errors naming the file and line.
 BoundaryLayerSettings readBoundaryLayerSettings(const Dictionary& boundaryLayers,
                                                 const std::vector<Patch>& patches);
+
+// True if the boundaryLayers dictionary asks some patch for layers (nLayers above 0,
+// globally or in patchBoundaryLayers), whatever the patches turn out to be.
+bool asksForLayers(const Dictionary& boundaryLayers);
 
 struct BoundaryLayerStats
 {
