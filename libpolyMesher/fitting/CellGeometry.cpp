@@ -146,6 +146,28 @@ CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
         [&](std::size_t i) -> const Vector& { return fb.area[i]; });
 }
 
+CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
+                             const std::vector<Point>& points, label c, const FittingGeometry& geom,
+                             const std::vector<char>& faceState, char sameState)
+{
+    const auto faces = addr.cellFaces[c];
+    FaceBuffer fb(faces.size());
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+        const label f = faces[i];
+        if (faceState[f] == sameState)
+        {
+            fb.centre[i] = geom.faceCentres[f];
+            fb.area[i] = geom.faceAreas[f];
+        }
+        else
+            faceCentreAndArea(points, mesh.face(f), fb.centre[i], fb.area[i]);
+    }
+    return shapeFromFaces(
+        mesh, faces, c, points, [&](std::size_t i) -> const Point& { return fb.centre[i]; },
+        [&](std::size_t i) -> const Vector& { return fb.area[i]; });
+}
+
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points,
                                const std::vector<Point>& faceCentres,

@@ -117,6 +117,13 @@ private:
     FittingGeometry& geom_;
 };
 
+// Shape of cell c with the given point positions, the faces f with faceState[f] ==
+// sameState taken from geom (the caller knows they have the same figures there: no
+// point of theirs differs), the others computed; the numbers of cellShape.
+CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
+                             const std::vector<Point>& points, label c, const FittingGeometry& geom,
+                             const std::vector<char>& faceState, char sameState);
+
 // Shape of cell c from face centres and areas already computed for points.
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points,

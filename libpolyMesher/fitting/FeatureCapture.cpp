@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iomanip>
 #include <iterator>
 #include <map>
 #include <tuple>
@@ -286,6 +287,9 @@ struct MoveOutcome
     label nGaveUp = 0;
     label worstPoint = noLabel;
     double worstDistance = 0.0;
+    // Seconds in the moves, the boundary relaxation, the smoothing, beforeGuard (the
+    // slides) and the guard.
+    double tMoves = 0.0, tRelax = 0.0, tSmooth = 0.0, tBeforeGuard = 0.0, tGuard = 0.0;
 };
 
 // Moves the points onto their targets in steps, the interior around them following,
@@ -313,8 +317,16 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     so.safe = options.safe;
     so.nBandLayers = options.nBandLayers;
     so.minMove = options.bandMinMove;
+    SmootherBand band; // the steps on the same points smooth the same band
+    so.bandCache = &band;
     auto step = [&](const std::vector<label>& active, double frac, int nLayers)
     {
+        Timer clock;
+        auto lap = [&clock](double& acc)
+        {
+            acc += clock.seconds();
+            clock.reset();
+        };
         // Where the moved points were when the step started (the guard's reference).
         PointJournal before(mesh.nPoints());
         const JournalScope recording(geom, before);
@@ -335,15 +347,20 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
         moveSafely(mesh, addr, movers, trial, options.safe, geom);
         std::vector<Point>().swap(trial); // dead: not held through the band relaxation
         std::vector<label>().swap(movers);
+        lap(out.tMoves);
         // The boundary points around spread out on their own regions (boundary
         // Laplacian, projected), so the faces next to the chains do not stay squashed.
         relaxBoundaryBand(mesh, addr, onRegion, active, held, options, geom);
+        lap(out.tRelax);
         so.bandSeeds = active;
         smoothMesh(mesh, addr, still, so, nullptr, geom);
+        lap(out.tSmooth);
         if (beforeGuard) beforeGuard();
+        lap(out.tBeforeGuard);
         // Faces pushed beyond the bound go back towards where the step started (as in
         // the projection); the next step tries again from there.
         guardQuality(mesh, addr, before, options.stepGuard, geom);
+        lap(out.tGuard);
     };
     const int nSteps = options.nSteps;
     for (int s = 0; s < nSteps; ++s) step(pts, 1.0 / (nSteps - s), 3);
@@ -649,7 +666,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     FeatureCaptureOptions backOptions = options;
     backOptions.nSteps = 1;
     backOptions.nRetries = 1;
-    moveOntoTargets(mesh, addr, onRegion, back, onSurface, held, backOptions, geom);
+    const MoveOutcome ob =
+        moveOntoTargets(mesh, addr, onRegion, back, onSurface, held, backOptions, geom);
     // Counted on the points that were off (a move may also push an on-surface neighbour).
     res.nReprojected = 0;
     for (std::size_t i = 0; i < back.size(); ++i)
@@ -668,6 +686,11 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     if (mc.nShortCurves > 0)
         info() << "; " << mc.nShortCurves << " curves shorter than the cell size not followed";
     info() << '\n';
+    info() << "    feature capture: time in moves " << std::fixed << std::setprecision(2)
+           << oe.tMoves + ob.tMoves << " s, boundary relaxation " << oe.tRelax + ob.tRelax
+           << " s, smoothing " << oe.tSmooth + ob.tSmooth << " s, slides " << oe.tBeforeGuard
+           << " s, quality guard " << oe.tGuard + ob.tGuard << " s\n"
+           << std::defaultfloat << std::setprecision(6);
     return res;
 }
 } // namespace pm

@@ -190,6 +190,8 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     so.safe = options.safe;
     so.nBandLayers = options.nBandLayers;
     so.qualityGuardAngle = 90.0; // during attraction only validity matters
+    SmootherBand band;           // the same band in every step but the extra ones
+    so.bandCache = &band;
     const label nB = static_cast<label>(addr.boundaryPoints.size());
     // The points a step can move (the boundary points and the layers, ascending) and
     // their trial positions by index into them: no copy of every point.

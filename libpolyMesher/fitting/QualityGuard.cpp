@@ -135,6 +135,20 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
     {
         if (candidateFace[f]) cFaces.push_back(f);
     }
+    // A candidate face with no point away from its reference position (2) has the same
+    // figures in the reference as now: they are taken from geom, not recomputed.
+    {
+        std::vector<char> pointMoved(nP, 0);
+        for (label p : moved) pointMoved[p] = 1;
+        tbb::parallel_for(std::size_t(0), cFaces.size(),
+                          [&](std::size_t i)
+                          {
+                              const label f = cFaces[i];
+                              char any = 0;
+                              for (label v : mesh.face(f)) any |= pointMoved[v];
+                              candidateFace[f] = any ? 1 : 2;
+                          });
+    }
     // Reference figures by candidate index, kept only where they can decide (see
     // plainReference): a guard over the whole mesh then holds a byte per candidate face.
     std::vector<char> refKept(cFaces.size(), 0);
@@ -151,7 +165,8 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
                               [&](std::size_t i)
                               {
                                   const label c = cCells[i];
-                                  refCell[i] = cellShape(mesh, addr, reference, c);
+                                  refCell[i] = cellShapeReusing(mesh, addr, reference, c, geom,
+                                                                candidateFace, 2);
                               });
             auto refShape = [&](label c) -> const CellFigures&
             { return cellSlot[c] != noLabel ? refCell[cellSlot[c]] : geom.cells[c]; };
@@ -168,7 +183,13 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
                         const bool internal = f < mesh.nInternalFaces();
                         Point refCentre;
                         Vector refArea;
-                        faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
+                        if (candidateFace[f] == 2)
+                        {
+                            refCentre = geom.faceCentres[f];
+                            refArea = geom.faceAreas[f];
+                        }
+                        else
+                            faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
                         chunkFig[j] = faceFigures(
                             mesh, reference, f, refCentre, refArea, refShape(mesh.owner[f]),
                             internal ? &refShape(mesh.neighbour[f]) : nullptr);

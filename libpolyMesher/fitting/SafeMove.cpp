@@ -40,16 +40,29 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         return it != moved.end() && *it == p ? static_cast<label>(it - moved.begin()) : noLabel;
     };
 
-    // Every cell touching a moved point, with the quality it may not fall below.
-    std::vector<char> cellFlag(nC, 0);
-    for (label p : moved)
-    {
-        for (label c : addr.pointCells[p]) cellFlag[c] = 1;
-    }
+    // Every cell touching a moved point (ascending), with the quality it may not fall
+    // below. Few moved points (most calls): their cells sorted, not a pass over the mesh.
     std::vector<label> affected;
-    for (label c = 0; c < nC; ++c)
+    if (moved.size() * 16 < std::size_t(mesh.nPoints()))
     {
-        if (cellFlag[c]) affected.push_back(c);
+        for (label p : moved)
+        {
+            for (label c : addr.pointCells[p]) affected.push_back(c);
+        }
+        std::sort(affected.begin(), affected.end());
+        affected.erase(std::unique(affected.begin(), affected.end()), affected.end());
+    }
+    else
+    {
+        std::vector<char> cellFlag(nC, 0);
+        for (label p : moved)
+        {
+            for (label c : addr.pointCells[p]) cellFlag[c] = 1;
+        }
+        for (label c = 0; c < nC; ++c)
+        {
+            if (cellFlag[c]) affected.push_back(c);
+        }
     }
     std::vector<double> limit(affected.size());
     tbb::parallel_for(std::size_t(0), affected.size(),
@@ -144,17 +157,10 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         toCheck.clear();
         for (label v : changedPoints)
         {
-            for (label c : addr.pointCells[v])
-            {
-                if (cellFlag[c] != 2)
-                {
-                    cellFlag[c] = 2;
-                    toCheck.push_back(c);
-                }
-            }
+            for (label c : addr.pointCells[v]) toCheck.push_back(c);
         }
-        for (label c : toCheck) cellFlag[c] = 1;
         std::sort(toCheck.begin(), toCheck.end());
+        toCheck.erase(std::unique(toCheck.begin(), toCheck.end()), toCheck.end());
     }
     changedPoints.clear();
     for (std::size_t k = 0; k < moved.size(); ++k)

@@ -55,6 +55,59 @@ void cellWorstCosines(const PolyMesh& mesh, const FittingGeometry& geom,
     }
 }
 
+// worst as cellWorstCosines left it, brought up to date after the points in moved changed
+// place: only the cells of those points (every face with a moved point is one of theirs)
+// and the cells across a face from them can differ. Each face's cosine is the same
+// expression, and a minimum does not depend on order: the figures of a full pass.
+void refreshWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr,
+                         const FittingGeometry& geom, const std::vector<char>& cellIn,
+                         const std::vector<label>& moved, std::vector<char>& mark,
+                         std::vector<label>& cells, std::vector<double>& worst)
+{
+    const label nI = mesh.nInternalFaces();
+    mark.resize(mesh.nCells(), 0);
+    cells.clear();
+    for (label p : moved)
+    {
+        for (label c : addr.pointCells[p])
+        {
+            if (mark[c]) continue;
+            mark[c] = 1;
+            cells.push_back(c);
+        }
+    }
+    const std::size_t nDirty = cells.size();
+    for (std::size_t i = 0; i < nDirty; ++i)
+    {
+        const label c = cells[i];
+        for (label f : addr.cellFaces[c])
+        {
+            if (f >= nI) continue;
+            const label other = mesh.owner[f] == c ? mesh.neighbour[f] : mesh.owner[f];
+            if (mark[other]) continue;
+            mark[other] = 1;
+            cells.push_back(other);
+        }
+    }
+    tbb::parallel_for(std::size_t(0), cells.size(),
+                      [&](std::size_t i)
+                      {
+                          const label c = cells[i];
+                          if (!cellIn.empty() && !cellIn[c]) return;
+                          double w = 1.0;
+                          for (label f : addr.cellFaces[c])
+                          {
+                              if (f >= nI) continue;
+                              const Vector& sf = geom.faceAreas[f];
+                              const Vector d = geom.cells[mesh.neighbour[f]].centre -
+                                               geom.cells[mesh.owner[f]].centre;
+                              w = std::min(w, d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL));
+                          }
+                          worst[c] = w;
+                      });
+    for (label c : cells) mark[c] = 0;
+}
+
 double worstAroundPoint(const MeshAddressing& addr, const std::vector<double>& cellWorst, label p)
 {
     double w = 1.0;
@@ -128,48 +181,61 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     // The points that may move (a band, ascending; every point when there is no band)
     // and the cells around them, ascending.
     const bool band = options.nBandLayers > 0;
-    std::vector<label> active, activeCells;
-    if (band)
+    SmootherBand ownBand;
+    SmootherBand& bd = band && options.bandCache ? *options.bandCache : ownBand;
+    const bool boundarySeeds = options.bandSeeds.empty();
+    if (!band)
     {
-        active = bandPoints(mesh, addr,
-                            options.bandSeeds.empty() ? addr.boundaryPoints : options.bandSeeds,
-                            options.nBandLayers);
-        std::vector<char> cellIn(mesh.nCells(), 0);
-        for (label p : active)
-        {
-            for (label c : addr.pointCells[p]) cellIn[c] = 1;
-        }
-        for (label c = 0; c < mesh.nCells(); ++c)
-        {
-            if (cellIn[c]) activeCells.push_back(c);
-        }
+        bd.activeCells.resize(mesh.nCells());
+        for (label c = 0; c < mesh.nCells(); ++c) bd.activeCells[c] = c;
     }
-    else
+    else if (!bd.built || bd.nLayers != options.nBandLayers || bd.boundarySeeds != boundarySeeds ||
+             (!boundarySeeds && bd.seeds != options.bandSeeds))
     {
-        activeCells.resize(mesh.nCells());
-        for (label c = 0; c < mesh.nCells(); ++c) activeCells[c] = c;
-    }
-    const std::size_t nActive = band ? active.size() : std::size_t(nP);
-    auto activePoint = [&](std::size_t i) { return band ? active[i] : static_cast<label>(i); };
-    std::vector<label> activeFaces; // empty: every internal face
-    std::vector<char> cellIn;       // per cell, in activeCells (empty: all are)
-    if (static_cast<label>(activeCells.size()) != mesh.nCells())
-    {
-        std::vector<char> faceIn(mesh.nInternalFaces(), 0);
-        cellIn.assign(mesh.nCells(), 0);
-        for (label c : activeCells)
+        bd.built = true;
+        bd.nLayers = options.nBandLayers;
+        bd.boundarySeeds = boundarySeeds;
+        bd.seeds = options.bandSeeds;
+        bd.active = bandPoints(mesh, addr, boundarySeeds ? addr.boundaryPoints : options.bandSeeds,
+                               options.nBandLayers);
+        bd.activeCells.clear();
+        bd.activeFaces.clear();
+        bd.cellIn.clear();
         {
-            cellIn[c] = 1;
-            for (label f : addr.cellFaces[c])
+            std::vector<char> cellIn(mesh.nCells(), 0);
+            for (label p : bd.active)
             {
-                if (f < mesh.nInternalFaces()) faceIn[f] = 1;
+                for (label c : addr.pointCells[p]) cellIn[c] = 1;
+            }
+            for (label c = 0; c < mesh.nCells(); ++c)
+            {
+                if (cellIn[c]) bd.activeCells.push_back(c);
             }
         }
-        for (label f = 0; f < mesh.nInternalFaces(); ++f)
+        if (static_cast<label>(bd.activeCells.size()) != mesh.nCells())
         {
-            if (faceIn[f]) activeFaces.push_back(f);
+            std::vector<char> faceIn(mesh.nInternalFaces(), 0);
+            bd.cellIn.assign(mesh.nCells(), 0);
+            for (label c : bd.activeCells)
+            {
+                bd.cellIn[c] = 1;
+                for (label f : addr.cellFaces[c])
+                {
+                    if (f < mesh.nInternalFaces()) faceIn[f] = 1;
+                }
+            }
+            for (label f = 0; f < mesh.nInternalFaces(); ++f)
+            {
+                if (faceIn[f]) bd.activeFaces.push_back(f);
+            }
         }
     }
+    const std::vector<label>& active = bd.active;
+    const std::vector<label>& activeCells = bd.activeCells;
+    const std::vector<label>& activeFaces = bd.activeFaces; // empty: every internal face
+    const std::vector<char>& cellIn = bd.cellIn;            // empty: all cells are in
+    const std::size_t nActive = band ? active.size() : std::size_t(nP);
+    auto activePoint = [&](std::size_t i) { return band ? active[i] : static_cast<label>(i); };
     std::vector<double> faceCos;
     const double minMove3 = options.minMove * options.minMove * options.minMove;
     // Where point p would go from the current state (its own position if it stays).
@@ -209,9 +275,26 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     // move are kept, so no position is held for the points that stay.
     constexpr std::size_t chunk = std::size_t(1) << 16;
     std::vector<Point> chunkTrial(std::min(chunk, nActive));
+    // The cells' worst cosines are brought up to date from the last figures where few
+    // points moved since (refreshWorstCosines), instead of a pass over every face.
+    std::vector<char> cellMark;
+    std::vector<label> refreshCells;
+    auto few = [&](std::size_t n) { return n * 8 < nActive; };
     for (int it = 0; it < options.nIterations; ++it)
     {
-        cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstBefore);
+        if (it == 0)
+            cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstBefore);
+        else
+        {
+            // The state now is the one worstAfter was taken from, less the moves undone.
+            worstBefore.swap(worstAfter);
+            if (few(undoPoints.size()))
+                refreshWorstCosines(mesh, addr, geom, cellIn, undoPoints, cellMark, refreshCells,
+                                    worstBefore);
+            else
+                cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos,
+                                 worstBefore);
+        }
         movers.clear();
         // One buffer, reserved for every active point (only the pages the movers fill
         // count): it holds the trial positions, then the positions before the move.
@@ -268,7 +351,17 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
 
         // Quality guard: undo moves that made the worst face around a point worse
         // than both its old worst and the guard angle (only a point that moved can).
-        cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstAfter);
+        if (few(movers.size()))
+        {
+            worstAfter.resize(mesh.nCells());
+            tbb::parallel_for(std::size_t(0), activeCells.size(),
+                              [&](std::size_t i)
+                              { worstAfter[activeCells[i]] = worstBefore[activeCells[i]]; });
+            refreshWorstCosines(mesh, addr, geom, cellIn, movers, cellMark, refreshCells,
+                                worstAfter);
+        }
+        else
+            cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstAfter);
         undo.assign(movers.size(), 0);
         tbb::parallel_for(std::size_t(0), movers.size(),
                           [&](std::size_t k)

@@ -17,6 +17,21 @@
 
 namespace pm
 {
+// The points a band smoothing may move (ascending), the cells around them and those
+// cells' internal faces: they depend on the connectivity, the seeds and the layer count
+// only, so a caller that smooths the same band again keeps them here
+// (SmootherOptions::bandCache) instead of growing the band each call.
+struct SmootherBand
+{
+    bool built = false;
+    bool boundarySeeds = false; // grown from addr.boundaryPoints (seeds left empty)
+    int nLayers = 0;
+    std::vector<label> seeds;
+    std::vector<label> active, activeCells;
+    std::vector<label> activeFaces; // empty: every internal face (activeCells all cells)
+    std::vector<char> cellIn;       // per cell, in activeCells (empty: all are)
+};
+
 struct SmootherOptions
 {
     int nIterations = 5;
@@ -36,6 +51,9 @@ struct SmootherOptions
     std::vector<label> bandSeeds; // the band grows from these points (empty: the boundary)
     // A point whose move the quality guard undid stays for the remaining iterations.
     bool freezeUndone = true;
+    // Where the band is kept between calls (may be null): rebuilt when the seeds or the
+    // layer count differ from those it was grown from.
+    SmootherBand* bandCache = nullptr;
 };
 
 // Points of the cells within nLayers layers of the seed points (layer 1: the cells
