@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <tbb/parallel_for.h>
 
@@ -42,20 +43,25 @@ void faceWithPointAt(const PolyMesh& mesh, label f, label p, const Point& x, Poi
     area = sumA < ROOTVSMALL ? Vector(Vector::Zero()) : Vector(0.5 * sumN);
 }
 
-// The faces and cells around a point, gathered once for the several positions tried
-// for it: the faces (ascending), whether each holds the point, each cell's faces as
-// indices into them, and buffers for the figures at one position.
+// The faces and cells around a point, gathered once for all the positions tried for it
+// in all passes: the faces (ascending), whether each holds the point, and each cell's
+// faces as indices into them. Buffers: the figures at one position (per task).
 struct PointStar
 {
     std::span<const label> cells;
     std::vector<label> faces;
     std::vector<char> hasPoint;
     CsrList cellSlots; // per cell of the point: its faces, as indices into faces
-    std::vector<Point> fc, centre;
-    std::vector<Vector> fa;
 
-    PointStar(const PolyMesh& mesh, const MeshAddressing& addr, label p) : cells(addr.pointCells[p])
+    struct Buffers
     {
+        std::vector<Point> fc, centre;
+        std::vector<Vector> fa;
+    };
+
+    void gather(const PolyMesh& mesh, const MeshAddressing& addr, label p)
+    {
+        cells = addr.pointCells[p];
         for (label c : cells)
             for (label f : addr.cellFaces[c]) faces.push_back(f);
         std::sort(faces.begin(), faces.end());
@@ -73,23 +79,24 @@ struct PointStar
                     std::lower_bound(faces.begin(), faces.end(), f) - faces.begin()));
             cellSlots.offsets.push_back(static_cast<label>(cellSlots.list.size()));
         }
-        fc.resize(faces.size());
-        fa.resize(faces.size());
-        centre.resize(cells.size());
     }
 };
 
 // The worst non-orthogonality (degrees) of the internal faces of p's cells with p at x,
 // or a value above 180 when a decomposition tet of one of them would fall below
-// min(minTetQuality, its quality now).
+// min(minTetQuality, its quality now). A position whose worst is not below cutoff is
+// refused whatever its tets: its worst comes back without them being looked at.
 double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
                         const FittingGeometry& geom, label p, const Point& x, double minTetQuality,
-                        PointStar& star)
+                        const PointStar& star, PointStar::Buffers& buf, double cutoff = GREAT)
 {
     const auto cells = star.cells;
     const std::vector<label>& faces = star.faces;
-    std::vector<Point>& fc = star.fc;
-    std::vector<Vector>& fa = star.fa;
+    std::vector<Point>& fc = buf.fc;
+    std::vector<Vector>& fa = buf.fa;
+    fc.resize(faces.size());
+    fa.resize(faces.size());
+    buf.centre.resize(cells.size());
     for (std::size_t i = 0; i < faces.size(); ++i)
     {
         if (star.hasPoint[i])
@@ -100,7 +107,7 @@ double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
             fa[i] = geom.faceAreas[faces[i]];
         }
     }
-    std::vector<Point>& centre = star.centre;
+    std::vector<Point>& centre = buf.centre;
     for (std::size_t k = 0; k < cells.size(); ++k)
     {
         const label c = cells[k];
@@ -121,7 +128,30 @@ double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
             sumVc += v3 * (0.75 * fc[i] + 0.25 * est);
         }
         centre[k] = std::abs(sumV) > VSMALL ? Point(sumVc / sumV) : est;
-        // Decomposition tets (face centre, edge, cell centre).
+    }
+    auto centreOf = [&](label c) -> const Point&
+    {
+        const auto it = std::lower_bound(cells.begin(), cells.end(), c);
+        return it != cells.end() && *it == c ? centre[it - cells.begin()] : geom.cells[c].centre;
+    };
+    double worstCos = 1.0;
+    const label nI = mesh.nInternalFaces();
+    for (std::size_t i = 0; i < faces.size(); ++i)
+    {
+        const label f = faces[i];
+        if (f >= nI) continue;
+        const Vector d = centreOf(mesh.neighbour[f]) - centreOf(mesh.owner[f]);
+        const double cosA = d.dot(fa[i]) / (d.norm() * fa[i].norm() + ROOTVSMALL);
+        worstCos = std::min(worstCos, cosA);
+    }
+    const double worst = std::acos(std::clamp(worstCos, -1.0, 1.0)) * 180.0 / pi;
+    if (worst >= cutoff) return worst;
+    // Decomposition tets (face centre, edge, cell centre).
+    for (std::size_t k = 0; k < cells.size(); ++k)
+    {
+        const label c = cells[k];
+        const auto cf = addr.cellFaces[c];
+        const auto slots = star.cellSlots[static_cast<label>(k)];
         double minV = GREAT, sumAbs = 0.0;
         label nTets = 0;
         for (std::size_t jf = 0; jf < cf.size(); ++jf)
@@ -146,22 +176,7 @@ double worstWithPointAt(const PolyMesh& mesh, const MeshAddressing& addr,
         const double q = mean > VSMALL ? minV / mean : -1.0;
         if (q < std::min(minTetQuality, geom.cells[c].tetQuality)) return 360.0;
     }
-    auto centreOf = [&](label c) -> const Point&
-    {
-        const auto it = std::lower_bound(cells.begin(), cells.end(), c);
-        return it != cells.end() && *it == c ? centre[it - cells.begin()] : geom.cells[c].centre;
-    };
-    double worstCos = 1.0;
-    const label nI = mesh.nInternalFaces();
-    for (std::size_t i = 0; i < faces.size(); ++i)
-    {
-        const label f = faces[i];
-        if (f >= nI) continue;
-        const Vector d = centreOf(mesh.neighbour[f]) - centreOf(mesh.owner[f]);
-        const double cosA = d.dot(fa[i]) / (d.norm() * fa[i].norm() + ROOTVSMALL);
-        worstCos = std::min(worstCos, cosA);
-    }
-    return std::acos(std::clamp(worstCos, -1.0, 1.0)) * 180.0 / pi;
+    return worst;
 }
 } // namespace
 
@@ -188,8 +203,17 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
     res.nPoints = static_cast<label>(sliders.size());
     if (sliders.empty()) return res;
     // Colours: greedy in point order, no two points of a colour sharing a cell (so each
-    // one's figures do not depend on another's move).
-    std::vector<std::vector<int>> cellColours(mesh.nCells());
+    // one's figures do not depend on another's move). The colours taken at a cell are kept
+    // for the sliders' cells only (by index into sliderCells), as bits while they are few.
+    std::vector<label> sliderCells;
+    for (const Slider& s : sliders)
+        for (label c : addr.pointCells[s.point]) sliderCells.push_back(c);
+    std::sort(sliderCells.begin(), sliderCells.end());
+    sliderCells.erase(std::unique(sliderCells.begin(), sliderCells.end()), sliderCells.end());
+    auto cellSlot = [&](label c)
+    { return std::lower_bound(sliderCells.begin(), sliderCells.end(), c) - sliderCells.begin(); };
+    std::vector<std::uint64_t> cellBits(sliderCells.size(), 0);
+    std::vector<std::vector<int>> cellMore(sliderCells.size()); // colours 64 and up
     std::vector<std::vector<std::size_t>> colours;
     for (std::size_t k = 0; k < sliders.size(); ++k)
     {
@@ -200,21 +224,59 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
             bool taken = false;
             for (label c : addr.pointCells[p])
             {
-                const auto& cc = cellColours[c];
-                taken = taken || std::find(cc.begin(), cc.end(), colour) != cc.end();
+                const auto i = cellSlot(c);
+                if (colour < 64)
+                    taken = taken || (cellBits[i] >> colour & 1u);
+                else
+                    taken = taken || std::find(cellMore[i].begin(), cellMore[i].end(), colour) !=
+                                         cellMore[i].end();
             }
             if (!taken) break;
         }
-        for (label c : addr.pointCells[p]) cellColours[c].push_back(colour);
+        for (label c : addr.pointCells[p])
+        {
+            const auto i = cellSlot(c);
+            if (colour < 64)
+                cellBits[i] |= std::uint64_t(1) << colour;
+            else
+                cellMore[i].push_back(colour);
+        }
         if (static_cast<int>(colours.size()) <= colour) colours.resize(colour + 1);
         colours[colour].push_back(k);
     }
-    std::vector<std::vector<int>>().swap(cellColours);
+    std::vector<std::uint64_t>().swap(cellBits);
+    std::vector<std::vector<int>>().swap(cellMore);
+    std::vector<label>().swap(sliderCells);
 
-    auto parameterOf = [&](label c, label q)
+    // The neighbourhood of each slider, gathered once for all passes.
+    std::vector<PointStar> stars(sliders.size());
+    tbb::parallel_for(std::size_t(0), sliders.size(),
+                      [&](std::size_t k) { stars[k].gather(mesh, addr, sliders[k].point); });
+    // The curve parameters of each slider's chain neighbours and its own (entries 3k,
+    // 3k + 1, 3k + 2: previous, own, next), kept up to date as the sliders move (only
+    // they move here).
+    std::vector<double> param(3 * sliders.size());
+    auto entryPoint = [&](std::size_t e)
+    {
+        const Slider& s = sliders[e / 3];
+        return chains[s.curve][s.index + static_cast<label>(e % 3) - 1];
+    };
+    auto parameterOf = [&](std::size_t e)
     {
         double d;
-        return curves.curves[c].nearestParameter(mesh.points[q], d);
+        return curves.curves[sliders[e / 3].curve].nearestParameter(mesh.points[entryPoint(e)], d);
+    };
+    tbb::parallel_for(std::size_t(0), param.size(),
+                      [&](std::size_t e) { param[e] = parameterOf(e); });
+    std::vector<std::pair<label, label>> entries(param.size()); // (point, entry), ascending
+    for (std::size_t e = 0; e < param.size(); ++e)
+        entries[e] = {entryPoint(e), static_cast<label>(e)};
+    std::sort(entries.begin(), entries.end());
+    auto movedPoint = [&](label p)
+    {
+        auto it = std::lower_bound(entries.begin(), entries.end(), std::make_pair(p, label(0)));
+        for (; it != entries.end() && it->first == p; ++it)
+            param[it->second] = parameterOf(it->second);
     };
     for (int pass = 0; pass < options.nPasses; ++pass)
     {
@@ -226,32 +288,35 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
             tbb::parallel_for(std::size_t(0), colour.size(),
                               [&](std::size_t i)
                               {
-                                  const Slider& s = sliders[colour[i]];
+                                  const std::size_t k = colour[i];
+                                  const Slider& s = sliders[k];
                                   const FeatureCurve& curve = curves.curves[s.curve];
-                                  const std::vector<label>& chain = chains[s.curve];
                                   const label p = s.point;
-                                  const double s0 = parameterOf(s.curve, p);
-                                  const double sPrev = parameterOf(s.curve, chain[s.index - 1]);
-                                  const double sNext = parameterOf(s.curve, chain[s.index + 1]);
+                                  const double sPrev = param[3 * k];
+                                  const double s0 = param[3 * k + 1];
+                                  const double sNext = param[3 * k + 2];
                                   // Strictly between the chain neighbours, so the chain keeps its
                                   // order.
                                   const double lo = sPrev + 0.2 * (s0 - sPrev);
                                   const double hi = sNext - 0.2 * (sNext - s0);
-                                  PointStar star(mesh, addr, p);
+                                  const PointStar& star = stars[k];
+                                  PointStar::Buffers buf;
                                   const double now =
                                       worstWithPointAt(mesh, addr, geom, p, mesh.points[p],
-                                                       options.safe.minTetQuality, star);
+                                                       options.safe.minTetQuality, star, buf);
                                   double bestWorst = now;
                                   const double h = options.stepSize * size[p];
-                                  for (int k = -options.nCandidates; k <= options.nCandidates; ++k)
+                                  for (int j = -options.nCandidates; j <= options.nCandidates; ++j)
                                   {
-                                      if (k == 0) continue;
-                                      const double sk = s0 + k * h;
-                                      if (sk <= lo || sk >= hi) continue;
-                                      const Point x = curve.at(sk);
-                                      const double w = worstWithPointAt(
-                                          mesh, addr, geom, p, x, options.safe.minTetQuality, star);
-                                      if (w < bestWorst - options.minGain)
+                                      if (j == 0) continue;
+                                      const double sj = s0 + j * h;
+                                      if (sj <= lo || sj >= hi) continue;
+                                      const Point x = curve.at(sj);
+                                      const double cutoff = bestWorst - options.minGain;
+                                      const double w = worstWithPointAt(mesh, addr, geom, p, x,
+                                                                        options.safe.minTetQuality,
+                                                                        star, buf, cutoff);
+                                      if (w < cutoff)
                                       {
                                           bestWorst = w;
                                           best[i] = x;
@@ -285,6 +350,7 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
                 }
             }
             moveSafely(mesh, addr, back, backTo, options.safe, geom);
+            for (label p : movers) movedPoint(p);
         }
         res.nSlid += nPass;
         if (nPass == 0) break;
