@@ -149,37 +149,57 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
                               candidateFace[f] = any ? 1 : 2;
                           });
     }
-    // Reference figures by candidate index, kept only where they can decide (see
-    // plainReference): a guard over the whole mesh then holds a byte per candidate face.
-    std::vector<char> refKept(cFaces.size(), 0);
+    // Reference figures by candidate index, learnt only for the faces outside the bound now
+    // (a face inside it does not fail whatever its reference) and kept only where they can
+    // decide (see plainReference). refState: 0 not learnt, 1 plain, 2 kept.
+    std::vector<char> refState(cFaces.size(), 0);
     std::vector<label> keptSlots; // candidate indices, ascending
     std::vector<FaceFigures> keptFig;
-    std::vector<char> bad(nF, 0);
-    withReference(
-        [&](const std::vector<Point>& reference)
+    auto candidateIndex = [&](label f) {
+        return static_cast<label>(std::lower_bound(cFaces.begin(), cFaces.end(), f) -
+                                  cFaces.begin());
+    };
+    // The reference figures of the candidate faces need (candidate indices, ascending, not
+    // learnt): the same numbers as from the reference shapes of every candidate cell.
+    std::vector<label> refCells, newSlots;
+    std::vector<CellFigures> refCell;
+    std::vector<FaceFigures> refFig, newFig;
+    auto learnReference = [&](const std::vector<label>& need)
+    {
+        if (need.empty()) return;
+        refCells.clear();
+        for (label i : need)
         {
-            // Reference shape of the candidate cells, their face figures computed per cell
-            // (not kept for the whole mesh); other cells are the same in both.
-            std::vector<CellFigures> refCell(cCells.size());
-            tbb::parallel_for(std::size_t(0), cCells.size(),
-                              [&](std::size_t i)
-                              {
-                                  const label c = cCells[i];
-                                  refCell[i] = cellShapeReusing(mesh, addr, reference, c, geom,
-                                                                candidateFace, 2);
-                              });
-            auto refShape = [&](label c) -> const CellFigures&
-            { return cellSlot[c] != noLabel ? refCell[cellSlot[c]] : geom.cells[c]; };
-            constexpr std::size_t chunk = std::size_t(1) << 16;
-            std::vector<FaceFigures> chunkFig(std::min(chunk, cFaces.size()));
-            for (std::size_t i0 = 0; i0 < cFaces.size(); i0 += chunk)
+            const label f = cFaces[i];
+            if (cellSlot[mesh.owner[f]] != noLabel) refCells.push_back(mesh.owner[f]);
+            if (f < mesh.nInternalFaces() && cellSlot[mesh.neighbour[f]] != noLabel)
+                refCells.push_back(mesh.neighbour[f]);
+        }
+        std::sort(refCells.begin(), refCells.end());
+        refCells.erase(std::unique(refCells.begin(), refCells.end()), refCells.end());
+        refCell.resize(refCells.size());
+        refFig.resize(need.size());
+        withReference(
+            [&](const std::vector<Point>& reference)
             {
-                const std::size_t n = std::min(chunk, cFaces.size() - i0);
+                tbb::parallel_for(std::size_t(0), refCells.size(),
+                                  [&](std::size_t k) {
+                                      refCell[k] =
+                                          cellShapeReusing(mesh, addr, reference, refCells[k], geom,
+                                                           candidateFace, 2);
+                                  });
+                // Other cells have no point away from the reference: as they are now.
+                auto refShape = [&](label c) -> const CellFigures&
+                {
+                    if (cellSlot[c] == noLabel) return geom.cells[c];
+                    return refCell[std::lower_bound(refCells.begin(), refCells.end(), c) -
+                                   refCells.begin()];
+                };
                 tbb::parallel_for(
-                    std::size_t(0), n,
+                    std::size_t(0), need.size(),
                     [&](std::size_t j)
                     {
-                        const label f = cFaces[i0 + j];
+                        const label f = cFaces[need[j]];
                         const bool internal = f < mesh.nInternalFaces();
                         Point refCentre;
                         Vector refArea;
@@ -190,35 +210,72 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
                         }
                         else
                             faceCentreAndArea(reference, mesh.face(f), refCentre, refArea);
-                        chunkFig[j] = faceFigures(
-                            mesh, reference, f, refCentre, refArea, refShape(mesh.owner[f]),
-                            internal ? &refShape(mesh.neighbour[f]) : nullptr);
+                        refFig[j] = faceFigures(mesh, reference, f, refCentre, refArea,
+                                                refShape(mesh.owner[f]),
+                                                internal ? &refShape(mesh.neighbour[f]) : nullptr);
                     });
-                for (std::size_t j = 0; j < n; ++j)
-                {
-                    if (plainReference(chunkFig[j], cosBound, options.maxSkewness)) continue;
-                    refKept[i0 + j] = 1;
-                    keptSlots.push_back(static_cast<label>(i0 + j));
-                    keptFig.push_back(chunkFig[j]);
-                }
+            });
+        newSlots.clear();
+        newFig.clear();
+        for (std::size_t j = 0; j < need.size(); ++j)
+        {
+            if (plainReference(refFig[j], cosBound, options.maxSkewness))
+            {
+                refState[need[j]] = 1;
+                continue;
             }
-        });
-    // Whether face f (candidate index i) fails now.
+            refState[need[j]] = 2;
+            newSlots.push_back(need[j]);
+            newFig.push_back(refFig[j]);
+        }
+        if (newSlots.empty()) return;
+        // Merged into the kept ones, by candidate index.
+        std::vector<label> slots;
+        std::vector<FaceFigures> figs;
+        std::size_t a = 0, b = 0;
+        while (a < keptSlots.size() || b < newSlots.size())
+        {
+            if (b == newSlots.size() || (a < keptSlots.size() && keptSlots[a] < newSlots[b]))
+                slots.push_back(keptSlots[a]), figs.push_back(keptFig[a++]);
+            else
+                slots.push_back(newSlots[b]), figs.push_back(newFig[b++]);
+        }
+        keptSlots.swap(slots);
+        keptFig.swap(figs);
+    };
+    // Whether face f (candidate index i, its reference learnt if it is outside the bound now)
+    // fails now; outside: whether it is outside the bound now.
+    auto outside = [&](label f) {
+        return failsBoundPlain(faceFigures(mesh, mesh.points, geom, f), cosBound,
+                               options.maxSkewness);
+    };
     auto fails = [&](std::size_t i, label f)
     {
         const FaceFigures now = faceFigures(mesh, mesh.points, geom, f);
-        if (!refKept[i]) return failsBoundPlain(now, cosBound, options.maxSkewness);
+        if (!failsBoundPlain(now, cosBound, options.maxSkewness)) return false;
+        if (refState[i] == 1) return true;
         const std::size_t k =
             std::lower_bound(keptSlots.begin(), keptSlots.end(), static_cast<label>(i)) -
             keptSlots.begin();
         return failsBound(now, keptFig[k], cosBound, options.maxSkewness);
     };
-    tbb::parallel_for(std::size_t(0), cFaces.size(),
-                      [&](std::size_t i) { bad[cFaces[i]] = fails(i, cFaces[i]); });
-    std::vector<label> badFaces;
-    for (label f : cFaces)
+    std::vector<char> bad(nF, 0);
+    std::vector<label> need;
     {
-        if (bad[f]) badFaces.push_back(f);
+        std::vector<char> out(cFaces.size(), 0);
+        tbb::parallel_for(std::size_t(0), cFaces.size(),
+                          [&](std::size_t i) { out[i] = outside(cFaces[i]); });
+        for (std::size_t i = 0; i < cFaces.size(); ++i)
+            if (out[i]) need.push_back(static_cast<label>(i));
+    }
+    learnReference(need);
+    tbb::parallel_for(std::size_t(0), need.size(),
+                      [&](std::size_t j)
+                      { bad[cFaces[need[j]]] = fails(need[j], cFaces[need[j]]); });
+    std::vector<label> badFaces;
+    for (label i : need)
+    {
+        if (bad[cFaces[i]]) badFaces.push_back(cFaces[i]);
     }
     res.nBadFacesBefore = static_cast<label>(badFaces.size());
     if (badFaces.empty()) return res;
@@ -298,18 +355,27 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
         }
         std::sort(checkFaces.begin(), checkFaces.end());
         geom.update(mesh, addr, changed);
+        // First which faces are outside the bound now (bad holds it for the time), then the
+        // reference of those not learnt yet, then whether they fail.
         tbb::parallel_for(std::size_t(0), checkFaces.size(),
                           [&](std::size_t i)
                           {
                               const label f = checkFaces[i];
-                              if (!candidateFace[f])
-                              {
-                                  bad[f] = 0;
-                                  return;
-                              }
-                              const auto slot = std::lower_bound(cFaces.begin(), cFaces.end(), f) -
-                                                cFaces.begin();
-                              bad[f] = fails(static_cast<std::size_t>(slot), f);
+                              bad[f] = candidateFace[f] && outside(f);
+                          });
+        need.clear();
+        for (label f : checkFaces)
+        {
+            if (!bad[f]) continue;
+            const label i = candidateIndex(f);
+            if (!refState[i]) need.push_back(i);
+        }
+        learnReference(need);
+        tbb::parallel_for(std::size_t(0), checkFaces.size(),
+                          [&](std::size_t i)
+                          {
+                              const label f = checkFaces[i];
+                              if (bad[f]) bad[f] = fails(candidateIndex(f), f);
                           });
         for (label f : checkFaces) faceMark[f] = 0;
         // Faces not checked keep their state: the failing ones are the old failing ones
