@@ -22,10 +22,28 @@ void logMeshStats(const char* step, const MeshStats& st)
 
 namespace
 {
-void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr,
-             const FittingGeometry& geom, const Timer& t)
+// The figures of the mesh, computed again only when a point moved since the last time
+// (a step that moved nothing, and the result after the last step, reuse them: a pass over
+// every face of the mesh each).
+struct StatsCache
 {
-    logMeshStats(step, meshStats(mesh, addr, geom));
+    std::uint64_t version = 0;
+    bool valid = false;
+    MeshStats stats;
+    const MeshStats& get(const PolyMesh& mesh, const MeshAddressing& addr,
+                         const FittingGeometry& geom)
+    {
+        if (!valid || version != geom.version) stats = meshStats(mesh, addr, geom);
+        valid = true;
+        version = geom.version;
+        return stats;
+    }
+};
+
+void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr,
+             const FittingGeometry& geom, const Timer& t, StatsCache& cache)
+{
+    logMeshStats(step, cache.get(mesh, addr, geom));
     info() << "        time " << std::fixed << std::setprecision(2) << t.seconds()
            << " s, peak memory " << formatBytes(peakMemoryBytes()) << std::defaultfloat
            << std::setprecision(6) << '\n';
@@ -46,13 +64,14 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
     // Kept up to date with mesh.points by every step below.
     FittingGeometry geom(mesh, addr);
+    StatsCache statsCache;
     // The template is valid and of good quality: the quality guard falls back on it. The
     // journal keeps the template positions of the points that move, not of every point.
     std::optional<PointJournal> ownTemplate;
     PointJournal& templ =
         options.templateJournal ? *options.templateJournal : ownTemplate.emplace(mesh.nPoints());
     geom.journals.push_back(&templ);
-    logStep("template", mesh, addr, geom, t);
+    logStep("template", mesh, addr, geom, t, statsCache);
 
     std::vector<char> fixed(mesh.nPoints(), 0);
     // Every later stage is held to the quality bound relative to where it started: the
@@ -83,7 +102,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
            << pr.secondsSmoothing << " s, quality guard " << pr.secondsGuard << " s, distances "
            << pr.secondsMeasure << " s\n"
            << std::defaultfloat << std::setprecision(6);
-    logStep("projection", mesh, addr, geom, t);
+    logStep("projection", mesh, addr, geom, t, statsCache);
 
     if (options.captureFeatures)
     {
@@ -95,7 +114,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                << " corner points, " << res.features.nEdgePoints << " edge points captured, "
                << res.features.nRejected << " moves refused\n";
         guardStage();
-        logStep("feature capture", mesh, addr, geom, t);
+        logStep("feature capture", mesh, addr, geom, t, statsCache);
     }
 
     for (int cycle = 0; cycle < options.nOptimisationCycles; ++cycle)
@@ -109,13 +128,13 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         info() << "    untangling: " << ur.nBadBefore << " bad cells -> " << ur.nBadAfter << " ("
                << ur.nInvertedAfter << " inverted), " << ur.nMovedPoints << " points moved, "
                << ur.nReleasedBoundaryPoints << " boundary points released\n";
-        logStep("untangling", mesh, addr, geom, t);
+        logStep("untangling", mesh, addr, geom, t, statsCache);
         t.reset();
         startStage();
         const SmootherResult sr = smoothMesh(mesh, addr, fixed, options.smoothing, &surface, geom);
         guardStage();
         info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";
-        logStep("smoothing", mesh, addr, geom, t);
+        logStep("smoothing", mesh, addr, geom, t, statsCache);
     }
     if (options.orthogonalise)
     {
@@ -126,13 +145,13 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         info() << "    orthogonalising: " << r.nActivePoints << " points not orthogonal, "
                << r.nMoved << " moves in " << r.nIterations << " iterations, " << r.nUndone
                << " undone\n";
-        logStep("orthogonalised", mesh, addr, geom, t);
+        logStep("orthogonalised", mesh, addr, geom, t, statsCache);
     }
     t.reset();
     const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + line);
     res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
-    if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, geom, t);
+    if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, geom, t, statsCache);
 
     // Every point the last guard moves was recorded before: it blends points back
     // towards their template positions only.
@@ -152,11 +171,11 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                << res.guard.nRounds << " rounds; " << res.guard.nBlendedPoints
                << " points moved back, " << res.guard.nReleasedBoundaryPoints
                << " of them boundary points\n";
-        logStep("quality guard", mesh, addr, geom, t);
+        logStep("quality guard", mesh, addr, geom, t, statsCache);
     }
 
     res.distance = measureBoundaryDistance(mesh, addr, surface);
-    res.stats = meshStats(mesh, addr, geom);
+    res.stats = statsCache.get(mesh, addr, geom);
     // Fidelity: distance to the surface over the local size (mean boundary edge length).
     info() << "    fidelity: " << res.distance.nBoundaryPoints
            << " boundary points, distance to the surface / local size: max "

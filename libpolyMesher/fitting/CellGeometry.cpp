@@ -190,6 +190,7 @@ void FittingGeometry::build(const PolyMesh& mesh, const MeshAddressing& addr,
 {
     const label nF = mesh.nFaces();
     const label nC = mesh.nCells();
+    ++version;
     faceCentres.resize(nF);
     faceAreas.resize(nF);
     cells.resize(nC);
@@ -207,6 +208,7 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
                              std::span<const label> movedPoints)
 {
     if (movedPoints.empty()) return;
+    ++version;
     const std::vector<Point>& points = mesh.points;
     pointMark_.resize(mesh.nPoints(), 0);
     for (label p : movedPoints) pointMark_[p] = 1;
@@ -237,10 +239,11 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
     }
     else
     {
-        // The cells of the moved points hold every face that changed.
+        // The cells of the moved points hold every face that changed. Each face is left to
+        // one of its cells (its owner if that is dirty, else its neighbour), so the faces are
+        // found and computed in parallel, each once.
         cellMark_.resize(mesh.nCells(), 0);
         dirtyCells_.clear();
-        dirtyFaces_.clear();
         for (label p : movedPoints)
         {
             for (label c : addr.pointCells[p])
@@ -248,22 +251,21 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
                 if (cellMark_[c]) continue;
                 cellMark_[c] = 1;
                 dirtyCells_.push_back(c);
-                for (label f : addr.cellFaces[c])
-                {
-                    if (faceMark_[f]) continue;
-                    char moved = 0;
-                    for (label v : mesh.face(f)) moved |= pointMark_[v];
-                    if (!moved) continue;
-                    faceMark_[f] = 1;
-                    dirtyFaces_.push_back(f);
-                }
             }
         }
-        tbb::parallel_for(std::size_t(0), dirtyFaces_.size(),
+        tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
                           [&](std::size_t i)
                           {
-                              const label f = dirtyFaces_[i];
-                              faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]);
+                              const label c = dirtyCells_[i];
+                              for (label f : addr.cellFaces[c])
+                              {
+                                  if (mesh.owner[f] != c && cellMark_[mesh.owner[f]]) continue;
+                                  char moved = 0;
+                                  for (label v : mesh.face(f)) moved |= pointMark_[v];
+                                  if (moved)
+                                      faceCentreAndArea(points, mesh.face(f), faceCentres[f],
+                                                        faceAreas[f]);
+                              }
                           });
         tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
                           [&](std::size_t i)
@@ -273,7 +275,6 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
                                   cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
                           });
         for (label c : dirtyCells_) cellMark_[c] = 0;
-        for (label f : dirtyFaces_) faceMark_[f] = 0;
     }
     for (label p : movedPoints) pointMark_[p] = 0;
 }

@@ -5,6 +5,7 @@
 // Kept small and private to the fitting; the full checkMesh figures are in quality/.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -68,6 +69,9 @@ struct FittingGeometry
     std::vector<CellFigures> cells;
     // Open journals (innermost last); see JournalScope.
     std::vector<PointJournal*> journals;
+    // Counts the builds and the updates that moved a point: figures derived from the
+    // geometry (meshStats) stay valid while it is unchanged.
+    std::uint64_t version = 0;
 
     // Before point p leaves position x (mesh.points[p]); serial callers only.
     void recordStart(label p, const Point& x)
@@ -98,7 +102,7 @@ struct FittingGeometry
 
 private:
     std::vector<char> pointMark_, faceMark_, cellMark_;
-    std::vector<label> dirtyCells_, dirtyFaces_;
+    std::vector<label> dirtyCells_;
 };
 
 // Opens a journal on geom for the life of the scope.

@@ -43,7 +43,9 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     // Every cell touching a moved point (ascending), with the quality it may not fall
     // below. Few moved points (most calls): their cells sorted, not a pass over the mesh.
     std::vector<label> affected;
-    if (moved.size() * 16 < std::size_t(mesh.nPoints()))
+    std::size_t nPointCells = 0;
+    for (label p : moved) nPointCells += addr.pointCells[p].size();
+    if (nPointCells * 16 < std::size_t(nC))
     {
         for (label p : moved)
         {
