@@ -278,6 +278,40 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
         for (; it != entries.end() && it->first == p; ++it)
             param[it->second] = parameterOf(it->second);
     };
+    // A slider that stayed keeps staying until a point moves in its cells or in the cells
+    // across a face from them (its figures, its cells' tet limits and its curve parameters
+    // depend on nothing else), so it is tried again only then. regionSliders: (cell,
+    // slider) for every cell of each slider's region, ascending.
+    std::vector<std::pair<label, label>> regionSliders;
+    {
+        const label nI = mesh.nInternalFaces();
+        std::vector<label> region;
+        for (std::size_t k = 0; k < sliders.size(); ++k)
+        {
+            region.clear();
+            for (label c : addr.pointCells[sliders[k].point])
+            {
+                region.push_back(c);
+                for (label f : addr.cellFaces[c])
+                    if (f < nI)
+                        region.push_back(mesh.owner[f] == c ? mesh.neighbour[f] : mesh.owner[f]);
+            }
+            std::sort(region.begin(), region.end());
+            region.erase(std::unique(region.begin(), region.end()), region.end());
+            for (label c : region) regionSliders.emplace_back(c, static_cast<label>(k));
+        }
+        std::sort(regionSliders.begin(), regionSliders.end());
+    }
+    std::vector<char> dirty(sliders.size(), 1);
+    auto touch = [&](label q)
+    {
+        for (label c : addr.pointCells[q])
+        {
+            auto it = std::lower_bound(regionSliders.begin(), regionSliders.end(),
+                                       std::make_pair(c, label(0)));
+            for (; it != regionSliders.end() && it->first == c; ++it) dirty[it->second] = 1;
+        }
+    };
     for (int pass = 0; pass < options.nPasses; ++pass)
     {
         label nPass = 0;
@@ -289,6 +323,8 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
                               [&](std::size_t i)
                               {
                                   const std::size_t k = colour[i];
+                                  if (!dirty[k]) return; // the same figures: it stays again
+                                  dirty[k] = 0;
                                   const Slider& s = sliders[k];
                                   const FeatureCurve& curve = curves.curves[s.curve];
                                   const label p = s.point;
@@ -350,7 +386,11 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
                 }
             }
             moveSafely(mesh, addr, back, backTo, options.safe, geom);
-            for (label p : movers) movedPoint(p);
+            for (label p : movers)
+            {
+                movedPoint(p);
+                touch(p);
+            }
         }
         res.nSlid += nPass;
         if (nPass == 0) break;
