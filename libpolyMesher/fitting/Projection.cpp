@@ -135,37 +135,65 @@ void displacementLayers(const MeshAddressing& addr, label nPoints, int nLayers,
     }
 }
 
+// Per layer, each point's slot in movable and the slots of its neighbours one layer out
+// (in pointPoints order): the same in every step, so they are found once, not by a
+// binary search per neighbour and step. Fixed points have no links (they stay).
+struct LayerLinks
+{
+    std::vector<label> slot;
+    CsrList outer;
+};
+
+std::vector<LayerLinks> layerLinks(const MeshAddressing& addr, const std::vector<char>& fixed,
+                                   const std::vector<std::vector<label>>& layers,
+                                   const std::vector<signed char>& layerOf,
+                                   const std::vector<label>& movable)
+{
+    auto slotOf = [&](label q)
+    {
+        return static_cast<label>(std::lower_bound(movable.begin(), movable.end(), q) -
+                                  movable.begin());
+    };
+    std::vector<LayerLinks> links(layers.size());
+    for (std::size_t l = 1; l <= layers.size(); ++l)
+    {
+        LayerLinks& ll = links[l - 1];
+        for (label p : layers[l - 1])
+        {
+            ll.slot.push_back(slotOf(p));
+            if (fixed.empty() || !fixed[p])
+            {
+                for (label q : addr.pointPoints[p])
+                    if (layerOf[q] == static_cast<int>(l) - 1) ll.outer.list.push_back(slotOf(q));
+            }
+            ll.outer.offsets.push_back(static_cast<label>(ll.outer.list.size()));
+        }
+    }
+    return links;
+}
+
 // trial - mesh.points on the boundary, carried into the layers: each point takes the
 // mean displacement of its neighbours one layer out, scaled so it fades linearly to
 // nothing one layer beyond the last. trial[i] is the trial position of movable[i] (the
 // boundary points and the layers, ascending).
-void carryDisplacement(const PolyMesh& mesh, const MeshAddressing& addr,
-                       const std::vector<char>& fixed,
-                       const std::vector<std::vector<label>>& layers,
-                       const std::vector<signed char>& layerOf, const std::vector<label>& movable,
-                       std::vector<Point>& trial)
+void carryDisplacement(const PolyMesh& mesh, const std::vector<LayerLinks>& links,
+                       const std::vector<label>& movable, std::vector<Point>& trial)
 {
-    auto slotOf = [&](label q)
-    { return std::lower_bound(movable.begin(), movable.end(), q) - movable.begin(); };
-    const int nLayers = static_cast<int>(layers.size());
+    const int nLayers = static_cast<int>(links.size());
     for (int l = 1; l <= nLayers; ++l)
     {
-        const std::vector<label>& pts = layers[l - 1];
+        const LayerLinks& ll = links[l - 1];
         const double fade = double(nLayers + 1 - l) / double(nLayers + 2 - l);
-        tbb::parallel_for(std::size_t(0), pts.size(),
+        tbb::parallel_for(std::size_t(0), ll.slot.size(),
                           [&](std::size_t i)
                           {
-                              const label p = pts[i];
-                              if (!fixed.empty() && fixed[p]) return;
+                              const auto outer = ll.outer[static_cast<label>(i)];
+                              if (outer.empty()) return;
                               Vector sum = Vector::Zero();
-                              int n = 0;
-                              for (label q : addr.pointPoints[p])
-                              {
-                                  if (layerOf[q] != l - 1) continue;
-                                  sum += trial[slotOf(q)] - mesh.points[q];
-                                  ++n;
-                              }
-                              if (n > 0) trial[slotOf(p)] = mesh.points[p] + (fade / n) * sum;
+                              for (label s : outer) sum += trial[s] - mesh.points[movable[s]];
+                              const label s = ll.slot[i];
+                              trial[s] = mesh.points[movable[s]] +
+                                         (fade / static_cast<int>(outer.size())) * sum;
                           });
     }
 }
@@ -207,6 +235,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
         boundarySlot[i] = static_cast<label>(
             std::lower_bound(movable.begin(), movable.end(), addr.boundaryPoints[i]) -
             movable.begin());
+    const std::vector<LayerLinks> links = layerLinks(addr, fixed, layers, layerOf, movable);
     std::vector<Point> trial;
     // The guard's reference: where the points a step moves were when it started (a journal
     // of those points, not a copy of every point).
@@ -255,7 +284,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                               trial[boundarySlot[i]] =
                                   mesh.points[p] + frac * (hit.point - mesh.points[p]);
                           });
-        if (!layers.empty()) carryDisplacement(mesh, addr, fixed, layers, layerOf, movable, trial);
+        if (!layers.empty()) carryDisplacement(mesh, links, movable, trial);
         moveSafely(mesh, addr, movable, trial, options.safe, geom);
         // Not held while the smoother makes its own trial positions.
         std::vector<Point>().swap(trial);

@@ -111,6 +111,9 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
     const label nC = mesh.nCells();
     const label nF = mesh.nFaces();
     const double cosBound = std::cos(options.maxNonOrtho * pi / 180.0);
+    // No point away from its reference: every face is its reference shape (a stage that
+    // moved nothing), without the passes over the mesh below.
+    if (moved.empty()) return res;
 
     // Only the faces of cells with a point away from its reference position can differ
     // from the reference (and so fail); every other face is its reference shape, and
