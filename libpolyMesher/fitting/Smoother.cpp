@@ -55,29 +55,29 @@ void cellWorstCosines(const PolyMesh& mesh, const FittingGeometry& geom,
     }
 }
 
-// worst as cellWorstCosines left it, brought up to date after the points in moved changed
-// place: only the cells of those points (every face with a moved point is one of theirs)
-// and the cells across a face from them can differ. Each face's cosine is the same
-// expression, and a minimum does not depend on order: the figures of a full pass.
-void refreshWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr,
-                         const FittingGeometry& geom, const std::vector<char>& cellIn,
-                         const std::vector<label>& moved, std::vector<char>& mark,
-                         std::vector<label>& cells, std::vector<double>& worst)
+// The cells whose worst cosine can differ after the points in moved changed place: the
+// cells of those points (every face with a moved point is one of theirs) and the cells
+// across a face from them, in cells (marks cleared). False, with cells partial, when there
+// are more than maxCells: a full pass is then cheaper.
+bool cellsAround(const PolyMesh& mesh, const MeshAddressing& addr, const std::vector<label>& moved,
+                 std::size_t maxCells, std::vector<char>& mark, std::vector<label>& cells)
 {
     const label nI = mesh.nInternalFaces();
     mark.resize(mesh.nCells(), 0);
     cells.clear();
-    for (label p : moved)
+    bool few = true;
+    for (std::size_t k = 0; k < moved.size() && few; ++k)
     {
-        for (label c : addr.pointCells[p])
+        for (label c : addr.pointCells[moved[k]])
         {
             if (mark[c]) continue;
             mark[c] = 1;
             cells.push_back(c);
         }
+        few = cells.size() <= maxCells;
     }
     const std::size_t nDirty = cells.size();
-    for (std::size_t i = 0; i < nDirty; ++i)
+    for (std::size_t i = 0; i < nDirty && few; ++i)
     {
         const label c = cells[i];
         for (label f : addr.cellFaces[c])
@@ -88,7 +88,20 @@ void refreshWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr,
             mark[other] = 1;
             cells.push_back(other);
         }
+        few = cells.size() <= maxCells;
     }
+    for (label c : cells) mark[c] = 0;
+    return few;
+}
+
+// worst[c] for the given cells (those of cellIn, when it is not empty) from their internal
+// faces: each face's cosine is the expression of cellWorstCosines, and a minimum does not
+// depend on order, so the figures of a full pass.
+void recomputeWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr,
+                           const FittingGeometry& geom, const std::vector<char>& cellIn,
+                           const std::vector<label>& cells, std::vector<double>& worst)
+{
+    const label nI = mesh.nInternalFaces();
     tbb::parallel_for(std::size_t(0), cells.size(),
                       [&](std::size_t i)
                       {
@@ -105,7 +118,6 @@ void refreshWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr,
                           }
                           worst[c] = w;
                       });
-    for (label c : cells) mark[c] = 0;
 }
 
 double worstAroundPoint(const MeshAddressing& addr, const std::vector<double>& cellWorst, label p)
@@ -275,11 +287,11 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     // move are kept, so no position is held for the points that stay.
     constexpr std::size_t chunk = std::size_t(1) << 16;
     std::vector<Point> chunkTrial(std::min(chunk, nActive));
-    // The cells' worst cosines are brought up to date from the last figures where few
-    // points moved since (refreshWorstCosines), instead of a pass over every face.
+    // The cells' worst cosines are brought up to date from the last figures where the
+    // points moved since touch few cells (cellsAround), instead of a pass over every face.
     std::vector<char> cellMark;
     std::vector<label> refreshCells;
-    auto few = [&](std::size_t n) { return n * 8 < nActive; };
+    const std::size_t maxRefresh = activeCells.size() / 4;
     for (int it = 0; it < options.nIterations; ++it)
     {
         if (it == 0)
@@ -288,9 +300,8 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         {
             // The state now is the one worstAfter was taken from, less the moves undone.
             worstBefore.swap(worstAfter);
-            if (few(undoPoints.size()))
-                refreshWorstCosines(mesh, addr, geom, cellIn, undoPoints, cellMark, refreshCells,
-                                    worstBefore);
+            if (cellsAround(mesh, addr, undoPoints, maxRefresh, cellMark, refreshCells))
+                recomputeWorstCosines(mesh, addr, geom, cellIn, refreshCells, worstBefore);
             else
                 cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos,
                                  worstBefore);
@@ -351,14 +362,13 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
 
         // Quality guard: undo moves that made the worst face around a point worse
         // than both its old worst and the guard angle (only a point that moved can).
-        if (few(movers.size()))
+        if (cellsAround(mesh, addr, movers, maxRefresh, cellMark, refreshCells))
         {
             worstAfter.resize(mesh.nCells());
             tbb::parallel_for(std::size_t(0), activeCells.size(),
                               [&](std::size_t i)
                               { worstAfter[activeCells[i]] = worstBefore[activeCells[i]]; });
-            refreshWorstCosines(mesh, addr, geom, cellIn, movers, cellMark, refreshCells,
-                                worstAfter);
+            recomputeWorstCosines(mesh, addr, geom, cellIn, refreshCells, worstAfter);
         }
         else
             cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstAfter);
