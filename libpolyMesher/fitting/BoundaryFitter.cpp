@@ -24,10 +24,28 @@ void logMeshStats(const char* step, const MeshStats& st)
 
 namespace
 {
-void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr,
-             const FittingGeometry& geom, const Timer& t)
+// The figures of the mesh, computed again only when a point moved since the last time
+// (a step that moved nothing, and the result after the last step, reuse them: a pass over
+// every face of the mesh each).
+struct StatsCache
 {
-    logMeshStats(step, meshStats(mesh, addr, geom));
+    std::uint64_t version = 0;
+    bool valid = false;
+    MeshStats stats;
+    const MeshStats& get(const PolyMesh& mesh, const MeshAddressing& addr,
+                         const FittingGeometry& geom)
+    {
+        if (!valid || version != geom.version) stats = meshStats(mesh, addr, geom);
+        valid = true;
+        version = geom.version;
+        return stats;
+    }
+};
+
+void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr,
+             const FittingGeometry& geom, const Timer& t, StatsCache& cache)
+{
+    logMeshStats(step, cache.get(mesh, addr, geom));
     info() << "        time " << std::fixed << std::setprecision(2) << t.seconds()
            << " s, peak memory " << formatBytes(peakMemoryBytes()) << std::defaultfloat
            << std::setprecision(6) << '\n';
@@ -49,8 +67,9 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
     // Kept up to date with mesh.points by every step below.
     FittingGeometry geom(mesh, addr);
+    StatsCache statsCache;
     geom.journals.push_back(&templ);
-    logStep("template", mesh, addr, geom, t);
+    logStep("template", mesh, addr, geom, t, statsCache);
     // Every later stage is held to the quality bound relative to where it started: the
     // journal keeps the start positions of the points the stage moves (not of all points).
     std::optional<PointJournal> stageStart;
@@ -79,7 +98,7 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
            << pr.secondsSmoothing << " s, quality guard " << pr.secondsGuard << " s, distances "
            << pr.secondsMeasure << " s\n"
            << std::defaultfloat << std::setprecision(6);
-    logStep("projection", mesh, addr, geom, t);
+    logStep("projection", mesh, addr, geom, t, statsCache);
 
     if (options.captureFeatures)
     {
@@ -91,7 +110,7 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
                << " corner points, " << res.features.nEdgePoints << " edge points captured, "
                << res.features.nRejected << " moves refused\n";
         guardStage();
-        logStep("feature capture", mesh, addr, geom, t);
+        logStep("feature capture", mesh, addr, geom, t, statsCache);
     }
 
     for (int cycle = 0; cycle < options.nOptimisationCycles; ++cycle)
@@ -105,13 +124,13 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
         info() << "    untangling: " << ur.nBadBefore << " bad cells -> " << ur.nBadAfter << " ("
                << ur.nInvertedAfter << " inverted), " << ur.nMovedPoints << " points moved, "
                << ur.nReleasedBoundaryPoints << " boundary points released\n";
-        logStep("untangling", mesh, addr, geom, t);
+        logStep("untangling", mesh, addr, geom, t, statsCache);
         t.reset();
         startStage();
         const SmootherResult sr = smoothMesh(mesh, addr, fixed, options.smoothing, &surface, geom);
         guardStage();
         info() << "    smoothing: " << sr.nMoved << " moves, " << sr.nRejected << " refused\n";
-        logStep("smoothing", mesh, addr, geom, t);
+        logStep("smoothing", mesh, addr, geom, t, statsCache);
     }
     if (options.orthogonalise)
     {
@@ -122,13 +141,13 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
         info() << "    orthogonalising: " << r.nActivePoints << " points not orthogonal, "
                << r.nMoved << " moves in " << r.nIterations << " iterations, " << r.nUndone
                << " undone\n";
-        logStep("orthogonalised", mesh, addr, geom, t);
+        logStep("orthogonalised", mesh, addr, geom, t, statsCache);
     }
     t.reset();
     const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + names(line));
     res.nReleasedBoundaryPoints += ur.nReleasedBoundaryPoints;
-    if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, geom, t);
+    if (ur.nBadBefore > 0) logStep("final untangling", mesh, addr, geom, t, statsCache);
 
     // Every point the last guard moves was recorded before: it blends points back
     // towards their template positions only.
@@ -148,11 +167,11 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
                << res.guard.nRounds << " rounds; " << res.guard.nBlendedPoints
                << " points moved back, " << res.guard.nReleasedBoundaryPoints
                << " of them boundary points\n";
-        logStep("quality guard", mesh, addr, geom, t);
+        logStep("quality guard", mesh, addr, geom, t, statsCache);
     }
 
     res.distance = measureBoundaryDistance(mesh, addr, surface);
-    res.stats = meshStats(mesh, addr, geom);
+    res.stats = statsCache.get(mesh, addr, geom);
     // Fidelity: distance to the surface over the local size (mean boundary edge length).
     info() << "    fidelity: " << res.distance.nBoundaryPoints
            << " boundary points, distance to the surface / local size: max "
