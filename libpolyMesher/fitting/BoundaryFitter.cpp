@@ -192,7 +192,18 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     if (options.bandDepth > 0)
     {
         Timer t;
-        band = fittingBand(mesh, options.bandDepth);
+        // Beyond the band nothing moves: worth it only where the template is orthogonal
+        // there, as the orthogonaliser would otherwise work on those cells too.
+        const double activeAngle =
+            options.orthogonalise ? options.orthogonaliser.activeAngle : 180.0;
+        double beyond = 0.0;
+        band = fittingBand(mesh, options.bandDepth, activeAngle, &beyond);
+        if (!band && beyond > activeAngle)
+        {
+            info() << "    band: not used, the cells deeper than " << options.bandDepth
+                   << " edges are not orthogonal (up to " << beyond
+                   << " degrees): the whole mesh is fitted\n";
+        }
         if (band)
         {
             info() << "    band: " << band->mesh.nCells() << " of " << mesh.nCells()

@@ -1,10 +1,13 @@
 #include "fitting/FittingBand.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cctype>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
+
+#include "fitting/CellGeometry.hpp"
 
 namespace pm
 {
@@ -55,7 +58,86 @@ std::vector<unsigned char> boundaryEdgeDistance(const PolyMesh& mesh, unsigned c
     return dist;
 }
 
-std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth)
+double nonOrthogonalityBeyond(const PolyMesh& mesh, const std::vector<unsigned char>& dist,
+                              int depth)
+{
+    const label nF = mesh.nFaces();
+    const label nI = mesh.nInternalFaces();
+    const label nC = mesh.nCells();
+    std::vector<char> deep(nC, 0);
+    for (label f = 0; f < nF; ++f)
+    {
+        bool far = false;
+        for (label v : mesh.face(f)) far = far || dist[v] > depth;
+        if (!far) continue;
+        deep[mesh.owner[f]] = 1;
+        if (f < nI) deep[mesh.neighbour[f]] = 1;
+    }
+    // Cell centres as OpenFOAM makes them: pyramids on the faces from the mean of the face
+    // centres. Face figures are worked out again in each pass, in parallel chunks (not held
+    // for every face); the sums over cells go in face order.
+    constexpr label chunk = label(1) << 16;
+    std::vector<Point> chunkCentre(std::min(chunk, nF));
+    std::vector<Vector> chunkArea(std::min(chunk, nF));
+    auto eachFace = [&](auto&& use)
+    {
+        for (label f0 = 0; f0 < nF; f0 += chunk)
+        {
+            const label n = std::min(chunk, nF - f0);
+            tbb::parallel_for(label(0), n,
+                              [&](label i) {
+                                  faceCentreAndArea(mesh.points, mesh.face(f0 + i), chunkCentre[i],
+                                                    chunkArea[i]);
+                              });
+            for (label i = 0; i < n; ++i) use(f0 + i, chunkCentre[i], chunkArea[i]);
+        }
+    };
+    std::vector<Point> estimate(nC, Point::Zero()), centre(nC, Point::Zero());
+    std::vector<double> volume(nC, 0.0);
+    std::vector<label> nFacesOf(nC, 0);
+    eachFace(
+        [&](label f, const Point& fc, const Vector&)
+        {
+            estimate[mesh.owner[f]] += fc;
+            ++nFacesOf[mesh.owner[f]];
+            if (f < nI)
+            {
+                estimate[mesh.neighbour[f]] += fc;
+                ++nFacesOf[mesh.neighbour[f]];
+            }
+        });
+    for (label c = 0; c < nC; ++c) estimate[c] /= std::max<label>(nFacesOf[c], 1);
+    std::vector<label>().swap(nFacesOf);
+    eachFace(
+        [&](label f, const Point& fc, const Vector& fa)
+        {
+            const label o = mesh.owner[f];
+            const double vo = fa.dot(fc - estimate[o]);
+            centre[o] += vo * (0.75 * fc + 0.25 * estimate[o]);
+            volume[o] += vo;
+            if (f < nI)
+            {
+                const label n = mesh.neighbour[f];
+                const double vn = fa.dot(estimate[n] - fc);
+                centre[n] += vn * (0.75 * fc + 0.25 * estimate[n]);
+                volume[n] += vn;
+            }
+        });
+    for (label c = 0; c < nC; ++c)
+        centre[c] = volume[c] > VSMALL ? Point(centre[c] / volume[c]) : estimate[c];
+    double minCos = 1.0;
+    eachFace(
+        [&](label f, const Point&, const Vector& fa)
+        {
+            if (f >= nI || (!deep[mesh.owner[f]] && !deep[mesh.neighbour[f]])) return;
+            const Vector d = centre[mesh.neighbour[f]] - centre[mesh.owner[f]];
+            minCos = std::min(minCos, d.dot(fa) / (d.norm() * fa.norm() + VSMALL));
+        });
+    return std::acos(std::clamp(minCos, -1.0, 1.0)) * 180.0 / pi;
+}
+
+std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth, double maxNonOrthBeyond,
+                                       double* beyond)
 {
     if (depth < 1 || depth > 250) throw std::invalid_argument("fittingBand: depth out of range");
     const label nP = mesh.nPoints();
@@ -91,8 +173,15 @@ std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth)
         bandCell[c] = static_cast<label>(band.fullCell.size());
         band.fullCell.push_back(c);
     }
+    if (beyond) *beyond = 0.0;
     if (static_cast<label>(band.fullCell.size()) == nC) return std::nullopt;
     std::vector<unsigned char>().swap(cellKind);
+    if (maxNonOrthBeyond < 180.0)
+    {
+        const double outside = nonOrthogonalityBeyond(mesh, dist, depth);
+        if (beyond) *beyond = outside;
+        if (outside > maxNonOrthBeyond) return std::nullopt;
+    }
 
     // Faces: internal faces of the band in the full mesh's (upper-triangular) order, which a
     // renumbering that keeps the cell order keeps; the boundary; then the band's edge.

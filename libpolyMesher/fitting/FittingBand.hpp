@@ -48,7 +48,17 @@ struct FittingBand
 // Deterministic: the fixed point of a relaxation, whatever the thread count.
 std::vector<unsigned char> boundaryEdgeDistance(const PolyMesh& mesh, unsigned char cap);
 
+// Largest non-orthogonality (degrees, OpenFOAM's cell centres) of the internal faces of
+// the cells that have a point farther than depth edges from the boundary (dist as from
+// boundaryEdgeDistance). 0 for a regular BCC lattice.
+double nonOrthogonalityBeyond(const PolyMesh& mesh, const std::vector<unsigned char>& dist,
+                              int depth);
+
 // The band of points within depth edges of the boundary (1 <= depth <= 250); nullopt when
-// the band would hold every cell (the mesh is fitted as it is).
-std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth);
+// the band would hold every cell, or when the cells beyond it have faces less orthogonal
+// than maxNonOrthBeyond degrees: the orthogonaliser would move points there (a stretched
+// lattice in a long box, a deep refinement), so the whole mesh is fitted. beyond, if given,
+// gets that figure (0 when it was not needed).
+std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth,
+                                       double maxNonOrthBeyond = 180.0, double* beyond = nullptr);
 } // namespace pm

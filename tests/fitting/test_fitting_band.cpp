@@ -174,6 +174,25 @@ TEST(FittingBand, NoBandWhenItWouldHoldEveryCell)
     EXPECT_THROW(fittingBand(m, 0), std::invalid_argument);
 }
 
+// Where the lattice beyond the band is not orthogonal (here sheared), the orthogonaliser of
+// a whole-mesh fit would work there: no band.
+TEST(FittingBand, NoBandWhereTheCellsBeyondAreNotOrthogonal)
+{
+    const PolyMesh cubes = test::hexBlock(16, 0.0, 1.0);
+    double beyond = -1.0;
+    EXPECT_TRUE(fittingBand(cubes, 3, 1.0, &beyond));
+    EXPECT_LT(beyond, 1e-6);
+
+    PolyMesh sheared = cubes;
+    for (Point& p : sheared.points) p.x() += 0.2 * p.y();
+    const std::vector<unsigned char> d = boundaryEdgeDistance(sheared, 250);
+    const double angle = nonOrthogonalityBeyond(sheared, d, 3);
+    EXPECT_NEAR(angle, std::atan(0.2) * 180.0 / pi, 1e-6);
+    EXPECT_FALSE(fittingBand(sheared, 3, 1.0, &beyond));
+    EXPECT_DOUBLE_EQ(beyond, angle);
+    EXPECT_TRUE(fittingBand(sheared, 3, 15.0));
+}
+
 TEST(FittingBand, MessagesNameTheFullMeshPointsAndCells)
 {
     const PolyMesh m = test::hexBlock(16, 0.0, 1.0);
