@@ -50,8 +50,10 @@ struct BoundaryFitterOptions
     // and it is the last quality guard's reference); else fitBoundary keeps its own.
     PointJournal* templateJournal = nullptr;
     // Only points within this many face edges of the boundary move (0: any point may), and
-    // the fitting works on the band of cells around them (FittingBand). The fitting's moves
-    // die out within about 20 edges (a sphere in a large box: none beyond 20 of its 41+).
+    // the fitting works on the band of cells around them (FittingBand), when the template
+    // beyond it is orthogonal (else the orthogonaliser would work there: whole mesh). The
+    // fitting's moves die out within about 20 edges (a sphere in a large box: none beyond
+    // 20 of its 41+).
     int bandDepth = 20;
 };
 
