@@ -79,60 +79,65 @@ double nonOrthogonalityBeyond(const PolyMesh& mesh, const std::vector<unsigned c
     constexpr label chunk = label(1) << 16;
     std::vector<Point> chunkCentre(std::min(chunk, nF));
     std::vector<Vector> chunkArea(std::min(chunk, nF));
-    auto eachFace = [&](auto&& use)
+    // use(f, centre, area) for the faces wanted(f) says, in face order.
+    auto eachFace = [&](auto&& wanted, auto&& use)
     {
         for (label f0 = 0; f0 < nF; f0 += chunk)
         {
             const label n = std::min(chunk, nF - f0);
             tbb::parallel_for(label(0), n,
-                              [&](label i) {
+                              [&](label i)
+                              {
+                                  if (!wanted(f0 + i)) return;
                                   faceCentreAndArea(mesh.points, mesh.face(f0 + i), chunkCentre[i],
                                                     chunkArea[i]);
                               });
-            for (label i = 0; i < n; ++i) use(f0 + i, chunkCentre[i], chunkArea[i]);
+            for (label i = 0; i < n; ++i)
+                if (wanted(f0 + i)) use(f0 + i, chunkCentre[i], chunkArea[i]);
         }
     };
+    const auto everyFace = [](label) { return true; };
     std::vector<Point> estimate(nC, Point::Zero()), centre(nC, Point::Zero());
     std::vector<double> volume(nC, 0.0);
     std::vector<label> nFacesOf(nC, 0);
-    eachFace(
-        [&](label f, const Point& fc, const Vector&)
-        {
-            estimate[mesh.owner[f]] += fc;
-            ++nFacesOf[mesh.owner[f]];
-            if (f < nI)
-            {
-                estimate[mesh.neighbour[f]] += fc;
-                ++nFacesOf[mesh.neighbour[f]];
-            }
-        });
+    eachFace(everyFace,
+             [&](label f, const Point& fc, const Vector&)
+             {
+                 estimate[mesh.owner[f]] += fc;
+                 ++nFacesOf[mesh.owner[f]];
+                 if (f < nI)
+                 {
+                     estimate[mesh.neighbour[f]] += fc;
+                     ++nFacesOf[mesh.neighbour[f]];
+                 }
+             });
     for (label c = 0; c < nC; ++c) estimate[c] /= std::max<label>(nFacesOf[c], 1);
     std::vector<label>().swap(nFacesOf);
-    eachFace(
-        [&](label f, const Point& fc, const Vector& fa)
-        {
-            const label o = mesh.owner[f];
-            const double vo = fa.dot(fc - estimate[o]);
-            centre[o] += vo * (0.75 * fc + 0.25 * estimate[o]);
-            volume[o] += vo;
-            if (f < nI)
-            {
-                const label n = mesh.neighbour[f];
-                const double vn = fa.dot(estimate[n] - fc);
-                centre[n] += vn * (0.75 * fc + 0.25 * estimate[n]);
-                volume[n] += vn;
-            }
-        });
+    eachFace(everyFace,
+             [&](label f, const Point& fc, const Vector& fa)
+             {
+                 const label o = mesh.owner[f];
+                 const double vo = fa.dot(fc - estimate[o]);
+                 centre[o] += vo * (0.75 * fc + 0.25 * estimate[o]);
+                 volume[o] += vo;
+                 if (f < nI)
+                 {
+                     const label n = mesh.neighbour[f];
+                     const double vn = fa.dot(estimate[n] - fc);
+                     centre[n] += vn * (0.75 * fc + 0.25 * estimate[n]);
+                     volume[n] += vn;
+                 }
+             });
     for (label c = 0; c < nC; ++c)
         centre[c] = volume[c] > VSMALL ? Point(centre[c] / volume[c]) : estimate[c];
     double minCos = 1.0;
-    eachFace(
-        [&](label f, const Point&, const Vector& fa)
-        {
-            if (f >= nI || (!deep[mesh.owner[f]] && !deep[mesh.neighbour[f]])) return;
-            const Vector d = centre[mesh.neighbour[f]] - centre[mesh.owner[f]];
-            minCos = std::min(minCos, d.dot(fa) / (d.norm() * fa.norm() + VSMALL));
-        });
+    // The last pass works out the figures of the faces it judges only.
+    eachFace([&](label f) { return f < nI && (deep[mesh.owner[f]] || deep[mesh.neighbour[f]]); },
+             [&](label f, const Point&, const Vector& fa)
+             {
+                 const Vector d = centre[mesh.neighbour[f]] - centre[mesh.owner[f]];
+                 minCos = std::min(minCos, d.dot(fa) / (d.norm() * fa.norm() + VSMALL));
+             });
     return std::acos(std::clamp(minCos, -1.0, 1.0)) * 180.0 / pi;
 }
 

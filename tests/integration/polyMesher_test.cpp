@@ -53,6 +53,24 @@ fs::path scratchCase(const fs::path& from, const std::string& name)
     return to;
 }
 
+// OpenFOAM's checkMesh on a case: its log and the quality figures read from it.
+struct CheckMeshFigures
+{
+    CommandResult check;
+    double maxNonOrth = -1.0, avgNonOrth = -1.0, maxSkew = -1.0;
+};
+
+CheckMeshFigures openFoamCheckMesh(const fs::path& caseDir)
+{
+    CheckMeshFigures c;
+    c.check = run(openFoam("/usr/bin/checkMesh -case " + caseDir.string()));
+    c.maxNonOrth = figure(c.check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)");
+    c.avgNonOrth =
+        figure(c.check.output, "Mesh non-orthogonality Max: [0-9.eE+-]+ average: ([0-9.eE+-]+)");
+    c.maxSkew = figure(c.check.output, "Max skewness = ([0-9.eE+-]+)");
+    return c;
+}
+
 // Runs polyMesher on the case and asserts OpenFOAM's checkMesh says Mesh OK.
 void meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
 {
@@ -60,12 +78,12 @@ void meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
         run((binDir / "polyMesher").string() + " -case " + caseDir.string() + extra);
     ASSERT_EQ(mesher.status, 0) << mesher.output;
     if (!haveOpenFoam()) return;
-    const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + caseDir.string()));
+    const CheckMeshFigures judged = openFoamCheckMesh(caseDir);
+    const CommandResult& check = judged.check;
     EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
-    const double maxNonOrth = figure(check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)");
-    const double avgNonOrth =
-        figure(check.output, "Mesh non-orthogonality Max: [0-9.eE+-]+ average: ([0-9.eE+-]+)");
-    const double maxSkew = figure(check.output, "Max skewness = ([0-9.eE+-]+)");
+    const double maxNonOrth = judged.maxNonOrth;
+    const double avgNonOrth = judged.avgNonOrth;
+    const double maxSkew = judged.maxSkew;
     std::cout << "    " << caseDir.filename().string() << ": max / average non-orthogonality "
               << maxNonOrth << " / " << avgNonOrth << ", max skewness " << maxSkew << std::endl;
     // Issue 6's acceptance bounds; the average is what the orthogonaliser brought from
@@ -289,12 +307,11 @@ TEST_P(LayeredSharedCase, AverageNonOrthogonalityAndCoverage)
     const double dropped = figure(r.output, "; ([0-9]+) faces left without layers");
     ASSERT_GT(layered, 0) << r.output;
     const double coverage = layered / (layered + dropped);
-    const CommandResult check = run(openFoam("/usr/bin/checkMesh -case " + c.string()));
-    EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
-    const double maxNonOrth = figure(check.output, "Mesh non-orthogonality Max: ([0-9.eE+-]+)");
-    const double avgNonOrth =
-        figure(check.output, "Mesh non-orthogonality Max: [0-9.eE+-]+ average: ([0-9.eE+-]+)");
-    const double maxSkew = figure(check.output, "Max skewness = ([0-9.eE+-]+)");
+    const CheckMeshFigures judged = openFoamCheckMesh(c);
+    EXPECT_NE(judged.check.output.find("Mesh OK."), std::string::npos) << judged.check.output;
+    const double maxNonOrth = judged.maxNonOrth;
+    const double avgNonOrth = judged.avgNonOrth;
+    const double maxSkew = judged.maxSkew;
     std::cout << "    " << b.name << ": non-orthogonality " << maxNonOrth << " / " << avgNonOrth
               << ", skewness " << maxSkew << ", layer coverage " << coverage << std::endl;
     EXPECT_LT(avgNonOrth, b.maxAverage);
