@@ -177,7 +177,14 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
            << " boundary points, distance to the surface / local size: max "
            << res.distance.maxRelativeDistance << ", 99th percentile "
            << res.distance.p99RelativeDistance << "; " << res.distance.nAboveTolerance
-           << " points above " << fidelityTolerance << '\n';
+           << " points above " << fidelityTolerance;
+    if (res.distance.nAboveTolerance > 0)
+    {
+        const Point& far = mesh.points[res.distance.farthestPoint];
+        info() << ", the farthest " << names("point " + std::to_string(res.distance.farthestPoint))
+               << " at (" << far.x() << ' ' << far.y() << ' ' << far.z() << ')';
+    }
+    info() << '\n';
 }
 } // namespace
 

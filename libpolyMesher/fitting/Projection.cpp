@@ -77,7 +77,11 @@ ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const MeshAddress
         const double rel = dist[i] / std::max(size[p], VSMALL);
         relative[i] = rel;
         r.maxDistance = std::max(r.maxDistance, dist[i]);
-        r.maxRelativeDistance = std::max(r.maxRelativeDistance, rel);
+        if (rel > r.maxRelativeDistance || r.farthestPoint < 0)
+        {
+            r.maxRelativeDistance = rel;
+            r.farthestPoint = p;
+        }
         if (rel > 1e-3)
         {
             ++r.nOffSurface;

@@ -62,6 +62,7 @@ struct ProjectionResult
     double maxRelativeDistance = 0.0;    // distance / local boundary edge length
     double p99RelativeDistance = 0.0;    // 99th percentile of distance / local size
     label nAboveTolerance = 0;           // points farther than fidelityTolerance of their size
+    label farthestPoint = -1;            // the point of maxRelativeDistance (-1: none)
     std::vector<label> offSurfacePoints; // the nOffSurface points, ascending
     // Where projectBoundary spent its time (seconds).
     double secondsMoves = 0.0, secondsSmoothing = 0.0, secondsGuard = 0.0, secondsMeasure = 0.0;

@@ -23,25 +23,28 @@ struct Oracle
     label nAbove = 0;
 };
 
+// Distance of boundary point p to the surface over its size (mean boundary edge length).
+double relativeDistance(const PolyMesh& mesh, const MeshAddressing& addr, const TriSurface& surf,
+                        label p)
+{
+    double d2 = GREAT;
+    for (const auto& t : surf.triangles)
+    {
+        const Point q = closestPointOnTriangle(mesh.points[p], surf.points[t[0]],
+                                               surf.points[t[1]], surf.points[t[2]]);
+        d2 = std::min(d2, (q - mesh.points[p]).squaredNorm());
+    }
+    double size = 0.0;
+    for (label q : addr.boundaryPointPoints[p]) size += (mesh.points[q] - mesh.points[p]).norm();
+    size /= addr.boundaryPointPoints[p].size();
+    return std::sqrt(d2) / size;
+}
+
 Oracle oracle(const PolyMesh& mesh, const MeshAddressing& addr, const TriSurface& surf)
 {
     Oracle o;
     std::vector<double> rel;
-    for (label p : addr.boundaryPoints)
-    {
-        double d2 = GREAT;
-        for (const auto& t : surf.triangles)
-        {
-            const Point q = closestPointOnTriangle(mesh.points[p], surf.points[t[0]],
-                                                   surf.points[t[1]], surf.points[t[2]]);
-            d2 = std::min(d2, (q - mesh.points[p]).squaredNorm());
-        }
-        double size = 0.0;
-        for (label q : addr.boundaryPointPoints[p])
-            size += (mesh.points[q] - mesh.points[p]).norm();
-        size /= addr.boundaryPointPoints[p].size();
-        rel.push_back(std::sqrt(d2) / size);
-    }
+    for (label p : addr.boundaryPoints) rel.push_back(relativeDistance(mesh, addr, surf, p));
     std::sort(rel.begin(), rel.end());
     o.maxRel = rel.back();
     o.p99 = rel[static_cast<std::size_t>(std::ceil(0.99 * rel.size())) - 1];
@@ -63,6 +66,10 @@ TEST(Fidelity, FigureMatchesBruteForce)
     const Oracle o = oracle(m, addr, sphere);
     EXPECT_EQ(r.nBoundaryPoints, static_cast<label>(addr.boundaryPoints.size()));
     EXPECT_NEAR(r.maxRelativeDistance, o.maxRel, 1e-9);
+    // The log names the farthest point: a boundary point with the largest figure.
+    ASSERT_GE(r.farthestPoint, 0);
+    ASSERT_TRUE(addr.isBoundaryPoint[r.farthestPoint]);
+    EXPECT_NEAR(relativeDistance(m, addr, sphere, r.farthestPoint), o.maxRel, 1e-9);
     EXPECT_NEAR(r.p99RelativeDistance, o.p99, 1e-9);
     EXPECT_EQ(r.nAboveTolerance, o.nAbove);
     EXPECT_GT(r.nAboveTolerance, 0);
