@@ -30,8 +30,8 @@ double relativeDistance(const PolyMesh& mesh, const MeshAddressing& addr, const 
     double d2 = GREAT;
     for (const auto& t : surf.triangles)
     {
-        const Point q = closestPointOnTriangle(mesh.points[p], surf.points[t[0]],
-                                               surf.points[t[1]], surf.points[t[2]]);
+        const Point q = closestPointOnTriangle(mesh.points[p], surf.points[t[0]], surf.points[t[1]],
+                                               surf.points[t[2]]);
         d2 = std::min(d2, (q - mesh.points[p]).squaredNorm());
     }
     double size = 0.0;
