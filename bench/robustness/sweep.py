@@ -105,6 +105,40 @@ CASES = [
                                   "constant/triSurface/buildings.obj.gz"],
          external="(0.2 0.5 0.2 0.2 0.001 0.5)", maxCellSize=16.0, boundaryCellSize=1.4,
          note="400k triangles, city blocks standing on z=0, external"),
+    # Session 9 additions: more kinds of unseen input.
+    # Letters extruded between z = -0.51 and 0.49, open at both ends (a 2D case's
+    # surface): the box top and bottom cut them, so the fluid is around the letters between
+    # two planes.
+    dict(name="openCFDText", parts=[EX + "/mesh/foamyQuadMesh/OpenCFD/constant/triSurface/"
+                                    "opencfd_text.stl.gz"], external="bounds",
+         bounds="(-0.4 -0.7 -0.3) (4.6 1.2 0.3)", location="(2.1 -0.55 0.01)",
+         maxCellSize=0.1, boundaryCellSize=0.02,
+         note="open extruded letters cut by the box: thin strokes, sharp edges, external"),
+    dict(name="heaterRegions", parts=[EX + "/heatTransfer/chtMultiRegionFoam/"
+                                      "snappyMultiRegionHeater/constant/triSurface/geom.stl.gz"],
+         external="(0.5 0.5 0.5 0.5 0.5 0.5)", maxCellSize=0.01, boundaryCellSize=0.0015,
+         note="heater and solids of a multi-region case, touching parts, external"),
+    # A 2D wing extruded between z = -0.5 and 0.5, open at its ends, in a box whose sides
+    # lie exactly on the wing's ends.
+    dict(name="wing2D", parts=[EX + "/incompressible/overSimpleFoam/aeroFoil/"
+                               "aeroFoil_snappyHexMesh/constant/triSurface/wing_5degrees.obj.gz"],
+         external="bounds", bounds="(-0.6 -0.6 -0.5) (2.0 0.6 0.5)", location="(1.5 0.3 0.01)",
+         maxCellSize=0.1, boundaryCellSize=0.01,
+         note="open extruded wing, box faces coincident with its ends, external"),
+    dict(name="straightDuct", parts=[EX + "/incompressible/porousSimpleFoam/"
+                                     "straightDuctImplicit/constant/triSurface/"
+                                     "straightDuct.stl.gz"],
+         external=None, maxCellSize=0.0025, note="duct with inlet, outlet, porous walls, internal"),
+    # A jagged outline (with a round hole) extruded between z = -1.5 and 1.5, open at both
+    # ends: cut by a box, the fluid around it.
+    dict(name="jaggedBoundary", parts=[EX + "/mesh/foamyQuadMesh/jaggedBoundary/constant/"
+                                       "triSurface/jaggedBoundary.stl.gz"],
+         external="bounds", bounds="(-1.6 -1.4 -1) (1.6 1.4 1)", location="(1.55 1.35 0.01)",
+         maxCellSize=0.06, note="open jagged outline cut by a box, concave corners, external"),
+    dict(name="annularCombustor",
+         parts=[EX + "/combustion/XiDyMFoam/annularCombustorTurbine/constant/triSurface/" + f
+                for f in ("walls.stl.gz", "inlet.stl.gz", "outlet.stl.gz")],
+         external=None, maxCellSize=2.5, note="annular combustor, three files, internal"),
 ]
 
 MESHDICT = """FoamFile
