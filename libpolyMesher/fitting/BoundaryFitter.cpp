@@ -262,7 +262,9 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     if (options.assignPatches)
     {
         t.reset();
-        assignPatchesFromSurface(mesh, surface);
+        const std::vector<label> unused = assignPatchesFromSurface(mesh, surface);
+        if (!unused.empty())
+            warning("fitBoundary: " + unusedPatchesMessage(surface.surface(), unused));
         if (renameDict) renameBoundary(mesh, *renameDict);
         demoteNonPlanarSymmetryPlanesWithWarning(mesh);
         info() << "    patches:";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <sstream>
 
 #include <tbb/parallel_for.h>
 
@@ -75,7 +76,7 @@ void regroupBoundary(PolyMesh& mesh, const std::vector<label>& facePatch,
     mesh.patches = std::move(kept);
 }
 
-void assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface)
+std::vector<label> assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface)
 {
     const TriSurface& s = surface.surface();
     std::vector<Patch> patches;
@@ -95,7 +96,33 @@ void assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface)
     }
     std::vector<label> fp = nearestFacePatches(mesh, surface);
     for (label& p : fp) p = std::clamp<label>(p, 0, static_cast<label>(patches.size()) - 1);
+    std::vector<char> used(patches.size(), 0);
+    for (label p : fp) used[p] = 1;
     regroupBoundary(mesh, fp, patches);
+    std::vector<label> unused;
+    const std::vector<label> sizes = s.patchSizes();
+    for (std::size_t p = 0; p < s.patches.size(); ++p)
+    {
+        if (!used[p] && p < sizes.size() && sizes[p] > 0) unused.push_back(static_cast<label>(p));
+    }
+    return unused;
+}
+
+std::string unusedPatchesMessage(const TriSurface& surface, const std::vector<label>& unused)
+{
+    if (unused.empty()) return {};
+    const std::vector<label> sizes = surface.patchSizes();
+    std::ostringstream os;
+    os << unused.size() << " surface patch" << (unused.size() > 1 ? "es" : "")
+       << " got no boundary face and " << (unused.size() > 1 ? "are" : "is") << " not in the mesh:";
+    constexpr std::size_t shown = 10;
+    for (std::size_t i = 0; i < std::min(shown, unused.size()); ++i)
+        os << ' ' << surface.patches[unused[i]].name << " (" << sizes[unused[i]] << " triangles)";
+    if (unused.size() > shown) os << " and " << unused.size() - shown << " more";
+    os << ". Such a part is smaller than the cells next to it, outside the meshed region, or "
+          "open or zero-thickness with the fluid on both sides; refine there, check "
+          "locationInMesh, or close the part";
+    return os.str();
 }
 
 void renameBoundary(PolyMesh& mesh,

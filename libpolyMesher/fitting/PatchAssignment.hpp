@@ -26,8 +26,14 @@ std::vector<label> nearestFacePatches(const PolyMesh& mesh, const NearestSurface
 void regroupBoundary(PolyMesh& mesh, const std::vector<label>& facePatch,
                      const std::vector<Patch>& patches);
 
-// Assign from the surface and regroup; patch names and types are the surface's.
-void assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface);
+// Assign from the surface and regroup; patch names and types are the surface's. Returns
+// the surface patches that have triangles but got no boundary face (dropped, as empty
+// patches are): a part smaller than the cells there, outside the meshed region, or open
+// or zero-thickness inside it with the fluid on both sides. The user should hear of them.
+std::vector<label> assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface);
+
+// The warning for those patches: their names and triangle counts, why, and what to do.
+std::string unusedPatchesMessage(const TriSurface& surface, const std::vector<label>& unused);
 
 struct PatchRename
 {

@@ -57,8 +57,34 @@ TEST(PatchAssignment, EmptyPatchesDropped)
     TriSurface box = test::boxSurface(2, 1.0, false);
     box.patches.push_back({"unused", "patch"});
     BruteForceNearest nearest(box);
-    assignPatchesFromSurface(m, nearest);
+    // A patch without triangles is no news; one whose triangles no face came to is.
+    EXPECT_TRUE(assignPatchesFromSurface(m, nearest).empty());
     EXPECT_EQ(m.patches.size(), 6u);
+}
+
+// A zero-thickness plate inside the block: its triangles are nearest to no boundary face,
+// so its patch is dropped, and the caller is told which and why.
+TEST(PatchAssignment, PatchesThatGotNoFaceAreReported)
+{
+    PolyMesh m = test::hexBlock(4, -1.0, 1.0);
+    TriSurface box = test::boxSurface(3, 1.0, false);
+    const label p0 = static_cast<label>(box.points.size());
+    for (const Point& q : {Point(-0.2, -0.2, 0.0), Point(0.2, -0.2, 0.0), Point(0.2, 0.2, 0.0),
+                           Point(-0.2, 0.2, 0.0)})
+        box.points.push_back(q);
+    const label plate = static_cast<label>(box.patches.size());
+    box.patches.push_back({"baffle", "wall"});
+    box.triangles.push_back({p0, p0 + 1, p0 + 2});
+    box.triangles.push_back({p0, p0 + 2, p0 + 3});
+    box.trianglePatch.push_back(plate);
+    box.trianglePatch.push_back(plate);
+    BruteForceNearest nearest(box);
+    const std::vector<label> unused = assignPatchesFromSurface(m, nearest);
+    ASSERT_EQ(unused, std::vector<label>{plate});
+    EXPECT_EQ(m.patches.size(), 6u);
+    const std::string message = unusedPatchesMessage(box, unused);
+    EXPECT_NE(message.find("baffle (2 triangles)"), std::string::npos) << message;
+    EXPECT_NE(message.find("zero-thickness"), std::string::npos) << message;
 }
 
 TEST(PatchAssignment, RenameWithRegexAndDefaults)
