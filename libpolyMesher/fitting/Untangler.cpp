@@ -209,20 +209,24 @@ UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::
     std::vector<label> bad = badCells(geom, options.targetTetQuality);
     res.nBadBefore = static_cast<label>(bad.size());
     if (bad.empty()) return res;
-    const std::vector<Point> start = mesh.points;
-    // Positions geom was computed for; the sweeps move points directly.
-    std::vector<Point> synced = mesh.points;
+    // Only the points of a phase's region move: the positions before untangling and those
+    // geom was computed for are kept for them, not for every point (two copies of every
+    // point were hundreds of MB on a large mesh).
+    PointJournal start(nP);
+    std::vector<label> region;
+    std::vector<Point> synced; // per region point
     std::vector<label> movedSinceSync;
     auto syncGeometry = [&]()
     {
         movedSinceSync.clear();
-        for (label p = 0; p < nP; ++p)
+        for (std::size_t i = 0; i < region.size(); ++i)
         {
-            if (mesh.points[p] != synced[p])
+            const label p = region[i];
+            if (mesh.points[p] != synced[i])
             {
-                geom.recordStart(p, synced[p]);
+                geom.recordStart(p, synced[i]);
                 movedSinceSync.push_back(p);
-                synced[p] = mesh.points[p];
+                synced[i] = mesh.points[p];
             }
         }
         geom.update(mesh, addr, movedSinceSync);
@@ -267,7 +271,13 @@ UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::
             if (inverted.empty()) break;
             bad = inverted;
         }
-        const std::vector<label> region = regionPoints(mesh, addr, bad, options.nRings, movable);
+        region = regionPoints(mesh, addr, bad, options.nRings, movable);
+        synced.resize(region.size());
+        for (std::size_t i = 0; i < region.size(); ++i)
+        {
+            synced[i] = mesh.points[region[i]];
+            start.record(region[i], synced[i]);
+        }
         const auto colours = colourPoints(mesh, addr, region);
         for (int s = 0; s < options.nSweeps; ++s)
         {
@@ -288,7 +298,8 @@ UntanglerResult untangle(PolyMesh& mesh, const MeshAddressing& addr, const std::
     res.nBadAfter = static_cast<label>(bad.size());
     for (label c : bad)
         res.nInvertedAfter += cellShape(mesh, addr, mesh.points, c).minTetVolume <= 0.0;
-    for (label p = 0; p < nP; ++p) res.nMovedPoints += mesh.points[p] != start[p];
+    for (std::size_t i = 0; i < start.points.size(); ++i)
+        res.nMovedPoints += mesh.points[start.points[i]] != start.start[i];
     return res;
 }
 } // namespace pm
