@@ -114,10 +114,13 @@ CASES = [
          bounds="(-0.4 -0.7 -0.3) (4.6 1.2 0.3)", location="(2.1 -0.55 0.01)",
          maxCellSize=0.1, boundaryCellSize=0.02,
          note="open extruded letters cut by the box: thin strokes, sharp edges, external"),
+    # The interfaces between the regions of a multi-region case (open, 40 non-manifold
+    # edges), closed by a box on the outer bounds: the bottom air region is meshed.
     dict(name="heaterRegions", parts=[EX + "/heatTransfer/chtMultiRegionFoam/"
                                       "snappyMultiRegionHeater/constant/triSurface/geom.stl.gz"],
-         external="(0.5 0.5 0.5 0.5 0.5 0.5)", maxCellSize=0.01, boundaryCellSize=0.0015,
-         note="heater and solids of a multi-region case, touching parts, external"),
+         external="bounds", bounds="(-0.1 -0.04 -0.05) (0.1 0.008 0.05)",
+         location="(-0.09 -0.035 -0.045)", maxCellSize=0.004, boundaryCellSize=0.001,
+         note="region interfaces (open, non-manifold) closed by the outer box, bottom air"),
     # A 2D wing extruded between z = -0.5 and 0.5, open at its ends, in a box whose sides
     # lie exactly on the wing's ends.
     dict(name="wing2D", parts=[EX + "/incompressible/overSimpleFoam/aeroFoil/"
@@ -239,6 +242,9 @@ def sweepOne(c, binDir, work, timeout):
     mesher = ["/usr/bin/time", "-v", os.path.join(binDir, "polyMesher"), "-case", caseDir]
     rc, wall, log = run(mesher, os.path.join(caseDir, "log.polyMesher"), timeout=timeout)
     row["time"] = wall
+    # Fidelity: boundary points farther from the surface than 5 % of their local size.
+    row["offSurface"] = figure(log, r"fidelity: .*?; (\d+) points above", int)
+    row["maxOff"] = figure(log, r"fidelity: .*?local size: max ([0-9.eE+-]+)")
     row["rssMiB"] = (figure(log, r"Maximum resident set size \(kbytes\): (\d+)", int) or 0) / 1024
     if rc != 0:
         fatal = re.search(r"FOAM FATAL ERROR:?\s*\n?(.*)", log)
@@ -279,9 +285,9 @@ def main():
         sys.exit("OpenFOAM's /usr/bin/checkMesh is needed (Debian package openfoam)")
     only = set(a.only.split(",")) if a.only else None
     header = ("| surface | triangles | cells | time s | peak RSS MiB | verdict | max non-orth "
-              "| avg non-orth | max skewness | flags |")
+              "| avg non-orth | max skewness | points off the surface (max) | flags |")
     print(header)
-    print("|---|---:|---:|---:|---:|---|---:|---:|---:|---|")
+    print("|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---|")
     for c in CASES:
         if only and c["name"] not in only:
             continue
@@ -291,10 +297,11 @@ def main():
             flags.append("non-orth > 70")
         if r.get("maxSkew") is not None and r["maxSkew"] > 4:
             flags.append("skewness > 4")
-        print("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        off = "-" if r.get("offSurface") is None else "%d (%.2g)" % (r["offSurface"], r["maxOff"])
+        print("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["name"], fmt(r.get("triangles")), fmt(r.get("cells")), fmt(r.get("time"), "%.1f"),
             fmt(r.get("rssMiB"), "%.0f"), r.get("verdict"), fmt(r.get("maxNonOrth"), "%.1f"),
-            fmt(r.get("avgNonOrth"), "%.1f"), fmt(r.get("maxSkew"), "%.2f"),
+            fmt(r.get("avgNonOrth"), "%.1f"), fmt(r.get("maxSkew"), "%.2f"), off,
             ", ".join(flags) or "-"), flush=True)
     print("\ncases in", a.work)
 
