@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <regex>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include "core/Error.hpp"
 #include "core/Log.hpp"
@@ -233,6 +231,9 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
     // grew over many rebuilds before they closed (sBend: 79), so the cap is loose.
     constexpr int maxRebuilds = 100;
     constexpr int nRebuildsOneByOne = 8;
+    // The new topology's faces and their order, kept between attempts.
+    std::vector<NewFace> faces;
+    std::vector<label> verts, order, bucketStart;
     for (int attempt = 0;; ++attempt)
     {
         attemptsMade = attempt;
@@ -383,8 +384,8 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         }
 
         // Topology: every face as (owner, neighbour, patch, vertices).
-        std::vector<NewFace> faces;
-        std::vector<label> verts;
+        faces.clear();
+        verts.clear();
         faces.reserve(mesh.nFaces() + nLF * (2 * nL + 4 * nL));
         auto add = [&](label own, label nei, label patch, const label* v, label n)
         {
@@ -490,25 +491,44 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
             }
         }
 
-        // OpenFOAM order: internal faces by (owner, neighbour), then boundary faces by patch.
-        std::vector<label> order(faces.size());
-        std::iota(order.begin(), order.end(), 0);
-        tbb::parallel_sort(order.begin(), order.end(),
-                           [&](label x, label y)
-                           {
-                               const NewFace &a = faces[x], &b = faces[y];
-                               const bool ai = a.neighbour >= 0, bi = b.neighbour >= 0;
-                               if (ai != bi) return ai;
-                               if (ai)
-                               {
-                                   if (a.owner != b.owner) return a.owner < b.owner;
-                                   if (a.neighbour != b.neighbour) return a.neighbour < b.neighbour;
-                                   return a.seq < b.seq;
-                               }
-                               if (a.patch != b.patch) return a.patch < b.patch;
-                               return a.seq < b.seq;
-                           });
-        out = PolyMesh();
+        // OpenFOAM order: internal faces by (owner, neighbour), then boundary faces by patch,
+        // ties in the order the faces were added. By buckets (owner, or patch), filled in
+        // that order, then each owner's few faces by neighbour: the order of a comparison
+        // sort of all faces, for a fraction of its cost (it was a tenth of the layers' time).
+        const label nOutCells = nC + nLF * nL;
+        const label nFacesOut = static_cast<label>(faces.size());
+        auto bucketOf = [&](const NewFace& nf)
+        { return nf.neighbour >= 0 ? nf.owner : nOutCells + nf.patch; };
+        bucketStart.assign(nOutCells + nPatches + 1, 0);
+        for (const NewFace& nf : faces) ++bucketStart[bucketOf(nf) + 1];
+        for (std::size_t k = 1; k < bucketStart.size(); ++k) bucketStart[k] += bucketStart[k - 1];
+        order.resize(nFacesOut);
+        {
+            std::vector<label> fill(bucketStart.begin(), bucketStart.end() - 1);
+            for (label x = 0; x < nFacesOut; ++x) order[fill[bucketOf(faces[x])]++] = x;
+        }
+        tbb::parallel_for(
+            label(0), nOutCells,
+            [&](label c)
+            {
+                std::sort(order.begin() + bucketStart[c], order.begin() + bucketStart[c + 1],
+                          [&](label x, label y)
+                          {
+                              const label a = faces[x].neighbour, b = faces[y].neighbour;
+                              return a != b ? a < b : x < y;
+                          });
+            });
+        // Cleared, not replaced: the arrays keep their pages from the last attempt.
+        out.points.clear();
+        out.faceOffsets.assign(1, 0);
+        out.faceVertices.clear();
+        out.owner.clear();
+        out.neighbour.clear();
+        out.patches.clear();
+        out.faceVertices.reserve(verts.size());
+        out.faceOffsets.reserve(faces.size() + 1);
+        out.owner.reserve(faces.size());
+        out.neighbour.reserve(bucketStart[nOutCells]);
         out.points.resize(nP + nLP * nL);
         std::copy(mesh.points.begin(), mesh.points.end(), out.points.begin());
         std::vector<label> patchSize(nPatches, 0);
@@ -807,6 +827,11 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
                           " faces give invalid prisms");
         }
     } // attempts
+    // Not held while the cells behind the layer are orthogonalised (the memory peak).
+    std::vector<NewFace>().swap(faces);
+    std::vector<label>().swap(verts);
+    std::vector<label>().swap(order);
+    std::vector<label>().swap(bucketStart);
     stats.nDroppedFaces = nDropped;
     stats.attempts = attemptsMade;
     stats.minThickness = 1e300;
