@@ -1,6 +1,8 @@
 #include "fitting/SafeMove.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 
 #include <tbb/parallel_for.h>
 
@@ -34,8 +36,34 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     res.nRequested = static_cast<label>(moved.size());
     if (!inPlace) oldPos.clear();
     if (moved.empty()) return res;
+    // Many moved points (the smoother's whole-mesh moves): their indices by a bit per
+    // point and the count of set bits before each word, not a binary search per look-up
+    // (that was half of this function's own time); an eighth of a byte per point and a
+    // label per 64 points.
+    std::vector<std::uint64_t> movedBits;
+    std::vector<label> bitsBefore;
+    if (moved.size() > 4096)
+    {
+        const std::size_t nWords = std::size_t(mesh.nPoints()) / 64 + 1;
+        movedBits.assign(nWords, 0);
+        bitsBefore.resize(nWords);
+        for (label p : moved) movedBits[std::size_t(p) >> 6] |= std::uint64_t(1) << (p & 63);
+        label count = 0;
+        for (std::size_t w = 0; w < nWords; ++w)
+        {
+            bitsBefore[w] = count;
+            count += static_cast<label>(std::popcount(movedBits[w]));
+        }
+    }
     auto movedIndex = [&](label p) -> label
     {
+        if (!movedBits.empty())
+        {
+            const std::size_t w = std::size_t(p) >> 6;
+            const std::uint64_t bit = std::uint64_t(1) << (p & 63);
+            if (!(movedBits[w] & bit)) return noLabel;
+            return bitsBefore[w] + static_cast<label>(std::popcount(movedBits[w] & (bit - 1)));
+        }
         const auto it = std::lower_bound(moved.begin(), moved.end(), p);
         return it != moved.end() && *it == p ? static_cast<label>(it - moved.begin()) : noLabel;
     };
