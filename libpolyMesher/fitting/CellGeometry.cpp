@@ -256,7 +256,15 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
         // Ascending, so the cells and their faces are read in mesh order: that took the
         // figures of a few thousand scattered cells (SafeMove's halvings, the guards) 40 %
         // less time than in the order the points found them.
-        std::sort(dirtyCells_.begin(), dirtyCells_.end());
+        // Many of them: by a pass over the marks, cheaper than sorting them.
+        if (dirtyCells_.size() * 16 > std::size_t(mesh.nCells()))
+        {
+            dirtyCells_.clear();
+            for (label c = 0; c < mesh.nCells(); ++c)
+                if (cellMark_[c]) dirtyCells_.push_back(c);
+        }
+        else
+            std::sort(dirtyCells_.begin(), dirtyCells_.end());
         tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
                           [&](std::size_t i)
                           {
