@@ -143,6 +143,19 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
                << " undone\n";
         logStep("orthogonalised", mesh, addr, geom, t, statsCache);
     }
+    if (options.lowerWorstFaces)
+    {
+        t.reset();
+        WorstFacesOptions o = options.worstFaces;
+        o.slideBoundary = true;
+        const WorstFacesResult r = lowerWorstFaces(mesh, addr, fixed, o, &surface, geom);
+        info() << "    worst faces: " << r.nBadFacesBefore << " faces above " << o.threshold
+               << " degrees -> " << r.nBadFacesAfter << ", " << r.nPoints << " points tried, "
+               << r.nMoved << " moves, then " << r.nAverageMoved << " moves of " << r.nAveragePoints
+               << " points around them for the average; worst " << r.worstBefore << " -> "
+               << r.worstAfter << " degrees\n";
+        logStep("worst faces", mesh, addr, geom, t, statsCache);
+    }
     t.reset();
     const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + names(line));

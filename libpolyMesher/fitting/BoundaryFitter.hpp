@@ -15,6 +15,7 @@
 #include "fitting/QualityGuard.hpp"
 #include "fitting/Smoother.hpp"
 #include "fitting/Untangler.hpp"
+#include "fitting/WorstFaces.hpp"
 
 namespace pm
 {
@@ -42,6 +43,10 @@ struct BoundaryFitterOptions
     // Non-orthogonality lowered after the cycles (boundary points slide on the surface).
     bool orthogonalise = true;
     OrthogonaliserOptions orthogonaliser;
+    // Then the faces still above a threshold have the points of their cells moved to lower
+    // the worst angle (boundary points slide on the surface).
+    bool lowerWorstFaces = true;
+    WorstFacesOptions worstFaces;
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;

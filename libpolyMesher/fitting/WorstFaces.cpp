@@ -1,0 +1,368 @@
+#include "fitting/WorstFaces.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+
+namespace pm
+{
+namespace
+{
+double faceCosine(const Vector& sf, const Point& co, const Point& cn)
+{
+    const Vector d = cn - co;
+    return d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
+}
+
+// Internal faces whose non-orthogonality is above thresholdCos (ascending) and the worst
+// cosine of all; in chunks (figures in parallel, collected in face order), with no array
+// of the mesh's size.
+void scanFaces(const PolyMesh& mesh, const FittingGeometry& geom, double thresholdCos,
+               std::vector<label>* bad, double& worstCos)
+{
+    constexpr label chunk = label(1) << 16;
+    const label nI = mesh.nInternalFaces();
+    std::vector<double> cosines(std::min(chunk, nI));
+    worstCos = 1.0;
+    for (label f0 = 0; f0 < nI; f0 += chunk)
+    {
+        const label n = std::min(chunk, nI - f0);
+        tbb::parallel_for(label(0), n,
+                          [&](label j)
+                          {
+                              const label f = f0 + j;
+                              cosines[j] =
+                                  faceCosine(geom.faceAreas[f], geom.cells[mesh.owner[f]].centre,
+                                             geom.cells[mesh.neighbour[f]].centre);
+                          });
+        for (label j = 0; j < n; ++j)
+        {
+            worstCos = std::min(worstCos, cosines[j]);
+            if (bad && cosines[j] < thresholdCos) bad->push_back(f0 + j);
+        }
+    }
+}
+
+bool faceHasPoint(const PolyMesh& mesh, label f, label p)
+{
+    for (label v : mesh.face(f))
+    {
+        if (v == p) return true;
+    }
+    return false;
+}
+
+// The figures of the faces of the cells around one point, for a trial position of it.
+struct Figures
+{
+    double worstCos = 1.0;
+    double softMax = 0.0;           // soft maximum of the internal faces' angles (degrees)
+    double sumOneMinusCos = 0.0;    // over the internal faces: the average's share
+    std::vector<double> skewness;   // per face of the neighbourhood
+    std::vector<double> tetQuality; // per cell
+};
+
+// The cells around point p and all their faces, and the arithmetic of a trial move.
+class Neighbourhood
+{
+public:
+    Neighbourhood(PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+                  double softness)
+        : mesh_(mesh), addr_(addr), geom_(geom), softness_(softness)
+    {
+    }
+
+    void set(label p)
+    {
+        p_ = p;
+        const auto pc = addr_.pointCells[p];
+        cells_.assign(pc.begin(), pc.end());
+        faces_.clear();
+        for (label c : cells_)
+            for (label f : addr_.cellFaces[c]) faces_.push_back(f);
+        std::sort(faces_.begin(), faces_.end());
+        faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
+        hasPoint_.resize(faces_.size());
+        for (std::size_t i = 0; i < faces_.size(); ++i)
+            hasPoint_[i] = faceHasPoint(mesh_, faces_[i], p);
+        shapes_.resize(cells_.size());
+        double volume = 0.0;
+        for (label c : cells_) volume += std::abs(geom_.cells[c].volume);
+        size_ = std::cbrt(volume / std::max<std::size_t>(cells_.size(), 1));
+    }
+
+    double size() const { return size_; }
+
+    // Figures with p at x (mesh.points is restored on return).
+    void evaluate(const Point& x, Figures& out, bool withSkewness)
+    {
+        Point& at = mesh_.points[p_];
+        const Point saved = at;
+        at = x;
+        for (std::size_t i = 0; i < cells_.size(); ++i)
+            shapes_[i] = cellShape(mesh_, addr_, mesh_.points, cells_[i]);
+        out.worstCos = 1.0;
+        out.skewness.resize(faces_.size());
+        out.tetQuality.resize(cells_.size());
+        for (std::size_t i = 0; i < cells_.size(); ++i) out.tetQuality[i] = shapes_[i].tetQuality;
+        // Angles first, then their soft maximum relative to the worst (no overflow).
+        angles_.clear();
+        out.sumOneMinusCos = 0.0;
+        const label nI = mesh_.nInternalFaces();
+        for (std::size_t i = 0; i < faces_.size(); ++i)
+        {
+            const label f = faces_[i];
+            Point cf;
+            Vector sf;
+            if (hasPoint_[i])
+                faceCentreAndArea(mesh_.points, mesh_.face(f), cf, sf);
+            else
+            {
+                cf = geom_.faceCentre(f);
+                sf = geom_.faceAreas[f];
+            }
+            const Point& co = centre(mesh_.owner[f]);
+            if (f < nI)
+            {
+                const Point& cn = centre(mesh_.neighbour[f]);
+                const double cosine = faceCosine(sf, co, cn);
+                out.worstCos = std::min(out.worstCos, cosine);
+                out.sumOneMinusCos += 1.0 - cosine;
+                angles_.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / pi);
+                out.skewness[i] =
+                    withSkewness ? faceSkewness(mesh_, mesh_.points, f, cf, sf, co, &cn) : 0.0;
+            }
+            else
+            {
+                out.skewness[i] =
+                    withSkewness ? faceSkewness(mesh_, mesh_.points, f, cf, sf, co, nullptr) : 0.0;
+            }
+        }
+        at = saved;
+        double worst = 0.0;
+        for (double a : angles_) worst = std::max(worst, a);
+        double sum = 0.0;
+        for (double a : angles_) sum += std::exp((a - worst) / softness_);
+        out.softMax = worst + softness_ * std::log(std::max(sum, 1.0));
+    }
+
+private:
+    const Point& centre(label c) const
+    {
+        const auto it = std::lower_bound(cells_.begin(), cells_.end(), c);
+        if (it != cells_.end() && *it == c) return shapes_[it - cells_.begin()].centre;
+        return geom_.cells[c].centre;
+    }
+
+    PolyMesh& mesh_;
+    const MeshAddressing& addr_;
+    const FittingGeometry& geom_;
+    double softness_;
+    label p_ = noLabel;
+    double size_ = 0.0;
+    std::vector<label> cells_, faces_;
+    std::vector<char> hasPoint_;
+    std::vector<CellFigures> shapes_;
+    std::vector<double> angles_;
+};
+} // namespace
+
+WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
+                                 const std::vector<char>& fixed, const WorstFacesOptions& options,
+                                 const NearestSurface* surface, FittingGeometry& geom)
+{
+    WorstFacesResult res;
+    const double thresholdCos = std::cos(options.threshold * pi / 180.0);
+    // Not above the threshold: the average's moves would undo the maximum's.
+    const double allowedCos =
+        std::cos(std::min(options.allowedWorstAngle, options.threshold) * pi / 180.0);
+    std::vector<label> bad;
+    double worstCos = 1.0;
+    scanFaces(mesh, geom, thresholdCos, &bad, worstCos);
+    res.nBadFacesBefore = static_cast<label>(bad.size());
+    res.worstBefore = std::acos(std::clamp(worstCos, -1.0, 1.0)) * 180.0 / pi;
+    res.worstAfter = res.worstBefore;
+    if (bad.empty()) return res;
+    const bool slide = options.slideBoundary && surface != nullptr;
+    // Against the mean normal: half the angle between two faces.
+    const double featureCos = std::cos(0.5 * options.featureAngle * pi / 180.0);
+
+    // The points of the given cells that may move, ascending, and for boundary points the
+    // patch they slide on: only where they lie on the surface away from feature edges.
+    std::vector<label> patchOf;
+    auto freePoints = [&](const std::vector<label>& cells)
+    {
+        std::vector<label> points;
+        for (label c : cells)
+        {
+            for (label fc : addr.cellFaces[c])
+                for (label v : mesh.face(fc)) points.push_back(v);
+        }
+        std::sort(points.begin(), points.end());
+        points.erase(std::unique(points.begin(), points.end()), points.end());
+        std::vector<label> kept;
+        patchOf.clear();
+        for (label p : points)
+        {
+            if (!fixed.empty() && fixed[p]) continue;
+            label patch = noLabel;
+            if (addr.isBoundaryPoint[p])
+            {
+                if (!slide) continue;
+                const NearestHit hit = surface->nearest(mesh.points[p]);
+                double len = 0.0;
+                label n = 0;
+                for (label q : addr.boundaryPointPoints[p])
+                {
+                    len += (mesh.points[q] - mesh.points[p]).norm();
+                    ++n;
+                }
+                if (!hit.hit() || n == 0) continue;
+                const double tol = 1e-6 * len / n;
+                if (hit.distanceSqr > tol * tol) continue;
+                Vector mean = Vector::Zero();
+                for (label f : addr.pointBoundaryFaces[p])
+                    mean += geom.faceAreas[f] / (geom.faceAreas[f].norm() + VSMALL);
+                mean /= mean.norm() + VSMALL;
+                bool smooth = true;
+                for (label f : addr.pointBoundaryFaces[p])
+                    smooth = smooth &&
+                             geom.faceAreas[f].dot(mean) >= featureCos * geom.faceAreas[f].norm();
+                if (!smooth) continue;
+                patch = hit.patch;
+            }
+            kept.push_back(p);
+            patchOf.push_back(patch);
+        }
+        return kept;
+    };
+
+    std::vector<label> badCells;
+    for (label f : bad)
+    {
+        badCells.push_back(mesh.owner[f]);
+        badCells.push_back(mesh.neighbour[f]);
+    }
+    std::vector<label> points = freePoints(badCells);
+    res.nPoints = static_cast<label>(points.size());
+
+    Neighbourhood nb(mesh, addr, geom, options.softness);
+    Figures now, trial, probe;
+    std::vector<char> movedHere(points.size(), 0);
+    // Gauss-Seidel descent over points: lowerMax moves down the soft maximum and keeps a move
+    // that lowers the worst face; otherwise down the sum of 1 - cos (the average), keeping a
+    // move that raises the sum of cosines without the worst face passing
+    // max(its angle, allowedWorstAngle).
+    auto descend =
+        [&](const std::vector<label>& pts, bool lowerMax, int nSweeps, std::vector<char>* moved)
+    {
+        label nAccepted = 0;
+        for (int sweep = 0; sweep < nSweeps; ++sweep)
+        {
+            label nMovedSweep = 0;
+            for (std::size_t ip = 0; ip < pts.size(); ++ip)
+            {
+                const label p = pts[ip];
+                nb.set(p);
+                nb.evaluate(mesh.points[p], now, true);
+                if (lowerMax && now.worstCos >= thresholdCos) continue;
+                const double h = nb.size();
+                const double eps = 1e-4 * h;
+                double stepLength = options.initialStep * h;
+                Vector normal = Vector::Zero();
+                if (addr.isBoundaryPoint[p])
+                {
+                    for (label f : addr.pointBoundaryFaces[p]) normal += geom.faceAreas[f];
+                    const double mag = normal.norm();
+                    if (mag < VSMALL) continue;
+                    normal /= mag;
+                }
+                auto objective = [&](const Figures& fig)
+                { return lowerMax ? fig.softMax : fig.sumOneMinusCos; };
+                for (int step = 0; step < options.nSteps; ++step)
+                {
+                    const Point x0 = mesh.points[p];
+                    Vector grad;
+                    for (int d = 0; d < 3; ++d)
+                    {
+                        Point x = x0;
+                        x[d] += eps;
+                        nb.evaluate(x, probe, false);
+                        grad[d] = (objective(probe) - objective(now)) / eps;
+                    }
+                    if (addr.isBoundaryPoint[p]) grad -= grad.dot(normal) * normal;
+                    const double gMag = grad.norm();
+                    if (!(gMag > VSMALL)) break;
+                    const Vector dir = -grad / gMag;
+                    bool accepted = false;
+                    for (int halving = 0; halving < 5 && !accepted; ++halving, stepLength *= 0.5)
+                    {
+                        Point x = x0 + stepLength * dir;
+                        if (addr.isBoundaryPoint[p])
+                        {
+                            const NearestHit hit = surface->nearest(x);
+                            if (!hit.hit() || hit.patch != patchOf[ip]) continue;
+                            x = hit.point;
+                        }
+                        nb.evaluate(x, trial, true);
+                        if (lowerMax)
+                        {
+                            if (!(trial.worstCos > now.worstCos + 1e-9)) continue;
+                        }
+                        else
+                        {
+                            if (!(trial.sumOneMinusCos < now.sumOneMinusCos - 1e-12)) continue;
+                            if (trial.worstCos < std::min(now.worstCos, allowedCos)) continue;
+                        }
+                        bool ok = true;
+                        for (std::size_t i = 0; ok && i < trial.skewness.size(); ++i)
+                            ok = trial.skewness[i] <=
+                                 std::max(options.maxSkewness, now.skewness[i]) + 1e-12;
+                        for (std::size_t i = 0; ok && i < trial.tetQuality.size(); ++i)
+                            ok = trial.tetQuality[i] >=
+                                 std::min(options.minTetQuality, now.tetQuality[i]);
+                        if (!ok) continue;
+                        geom.recordStart(p, x0);
+                        mesh.points[p] = x;
+                        const label movedPoint[1] = {p};
+                        geom.update(mesh, addr, movedPoint);
+                        std::swap(now, trial);
+                        accepted = true;
+                        ++nAccepted;
+                        ++nMovedSweep;
+                        if (moved) (*moved)[ip] = 1;
+                    }
+                    if (!accepted) break;
+                    stepLength *= 4.0; // undo the last halving, and try a longer step next
+                    if (lowerMax && now.worstCos >= thresholdCos) break;
+                }
+            }
+            if (nMovedSweep == 0) break;
+        }
+        return nAccepted;
+    };
+    res.nMoved = descend(points, true, options.nSweeps, &movedHere);
+
+    // The moves raised the faces around the worst: the points of the moved points' cells
+    // then lower the average without the worst face around them getting worse.
+    if (options.nAverageSweeps > 0)
+    {
+        std::vector<label> cells;
+        for (std::size_t i = 0; i < points.size(); ++i)
+        {
+            if (!movedHere[i]) continue;
+            for (label c : addr.pointCells[points[i]]) cells.push_back(c);
+        }
+        const std::vector<label> around = freePoints(cells);
+        res.nAveragePoints = static_cast<label>(around.size());
+        res.nAverageMoved = descend(around, false, options.nAverageSweeps, nullptr);
+    }
+
+    std::vector<label> after;
+    scanFaces(mesh, geom, thresholdCos, &after, worstCos);
+    res.nBadFacesAfter = static_cast<label>(after.size());
+    res.worstAfter = std::acos(std::clamp(worstCos, -1.0, 1.0)) * 180.0 / pi;
+    return res;
+}
+} // namespace pm
