@@ -221,6 +221,14 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                 if (!hit.hit() || n == 0) continue;
                 const double tol = 1e-6 * len / n;
                 if (hit.distanceSqr > tol * tol) continue;
+                // Nor next to a point off the surface: a move would change the local size
+                // its distance is measured against (asmo: one more point above the fidelity
+                // tolerance without this).
+                bool nextToOff = false;
+                for (label q : addr.boundaryPointPoints[p])
+                    nextToOff =
+                        nextToOff || surface->nearest(mesh.points[q]).distanceSqr > tol * tol;
+                if (nextToOff) continue;
                 Vector mean = Vector::Zero();
                 for (label f : addr.pointBoundaryFaces[p])
                     mean += geom.faceAreas[f] / (geom.faceAreas[f].norm() + VSMALL);
