@@ -148,6 +148,8 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
         t.reset();
         WorstFacesOptions o = options.worstFaces;
         o.slideBoundary = true;
+        // Layers to come: the boundary edges count as the orthogonaliser's do.
+        o.boundaryEdgeWeight = options.orthogonaliser.boundaryEdgeWeight;
         const WorstFacesResult r = lowerWorstFaces(mesh, addr, fixed, o, &surface, geom);
         info() << "    worst faces: " << r.nBadFacesBefore << " faces above " << o.threshold
                << " degrees -> " << r.nBadFacesAfter << ", " << r.nPoints << " points tried, "

@@ -59,6 +59,7 @@ struct Figures
     double worstCos = 1.0;
     double softMax = 0.0;           // soft maximum of the internal faces' angles (degrees)
     double sumOneMinusCos = 0.0;    // over the internal faces: the average's share
+    double worstEdgeCos = 1.0;      // of the boundary edges, when they count
     std::vector<double> skewness;   // per face of the neighbourhood
     std::vector<double> tetQuality; // per cell
 };
@@ -68,8 +69,8 @@ class Neighbourhood
 {
 public:
     Neighbourhood(PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
-                  double softness)
-        : mesh_(mesh), addr_(addr), geom_(geom), softness_(softness)
+                  double softness, double edgeWeight)
+        : mesh_(mesh), addr_(addr), geom_(geom), softness_(softness), edgeWeight_(edgeWeight)
     {
     }
 
@@ -87,6 +88,33 @@ public:
         for (std::size_t i = 0; i < faces_.size(); ++i)
             hasPoint_[i] = faceHasPoint(mesh_, faces_[i], p);
         shapes_.resize(cells_.size());
+        centres_.resize(faces_.size());
+        areas_.resize(faces_.size());
+        // The boundary edges whose figure p moves: every edge of its boundary faces (their
+        // centres move), with the boundary faces on either side.
+        edges_.clear();
+        if (edgeWeight_ > 0.0 && addr_.isBoundaryPoint[p])
+        {
+            const auto bFaces = addr_.pointBoundaryFaces[p];
+            for (label f : bFaces)
+            {
+                const auto fv = mesh_.face(f);
+                for (std::size_t j = 0; j < fv.size(); ++j)
+                {
+                    const label a = fv[j], b = fv[(j + 1) % fv.size()];
+                    label other = noLabel;
+                    for (label g : addr_.pointBoundaryFaces[a])
+                    {
+                        if (g != f && faceHasPoint(mesh_, g, b)) other = g;
+                    }
+                    // Each edge once: from its lower face, unless that face is not p's.
+                    if (other == noLabel) continue;
+                    if (other < f && std::binary_search(bFaces.begin(), bFaces.end(), other))
+                        continue;
+                    edges_.push_back({a, b, f, other});
+                }
+            }
+        }
         double volume = 0.0;
         for (label c : cells_) volume += std::abs(geom_.cells[c].volume);
         size_ = std::cbrt(volume / std::max<std::size_t>(cells_.size(), 1));
@@ -138,6 +166,30 @@ public:
                 out.skewness[i] =
                     withSkewness ? faceSkewness(mesh_, mesh_.points, f, cf, sf, co, nullptr) : 0.0;
             }
+            centres_[i] = cf;
+            areas_[i] = sf;
+        }
+        // A boundary edge stands for the side faces of the prism layers to come: the line
+        // joining its two faces' centres against its normal in the surface.
+        out.worstEdgeCos = 1.0;
+        for (const Edge& e : edges_)
+        {
+            Point ca, cb;
+            Vector sa, sb;
+            face(e.faceA, ca, sa);
+            face(e.faceB, cb, sb);
+            Vector n = sa + sb;
+            const double magN = n.norm();
+            if (magN < VSMALL) continue;
+            n /= magN;
+            Vector d = cb - ca;
+            d -= d.dot(n) * n;
+            const Vector side = (mesh_.points[e.b] - mesh_.points[e.a]).cross(n);
+            const double magD = d.norm(), magSide = side.norm();
+            if (magD < VSMALL || magSide < VSMALL) continue;
+            const double cosine = std::abs(d.dot(side)) / (magD * magSide);
+            out.worstEdgeCos = std::min(out.worstEdgeCos, cosine);
+            out.sumOneMinusCos += edgeWeight_ * (1.0 - cosine);
         }
         at = saved;
         double worst = 0.0;
@@ -148,6 +200,25 @@ public:
     }
 
 private:
+    struct Edge
+    {
+        label a, b, faceA, faceB;
+    };
+
+    // Centre and area of face f at the trial position.
+    void face(label f, Point& cf, Vector& sf) const
+    {
+        const auto it = std::lower_bound(faces_.begin(), faces_.end(), f);
+        if (it != faces_.end() && *it == f)
+        {
+            cf = centres_[it - faces_.begin()];
+            sf = areas_[it - faces_.begin()];
+            return;
+        }
+        cf = geom_.faceCentre(f);
+        sf = geom_.faceAreas[f];
+    }
+
     const Point& centre(label c) const
     {
         const auto it = std::lower_bound(cells_.begin(), cells_.end(), c);
@@ -159,12 +230,16 @@ private:
     const MeshAddressing& addr_;
     const FittingGeometry& geom_;
     double softness_;
+    double edgeWeight_;
     label p_ = noLabel;
     double size_ = 0.0;
     std::vector<label> cells_, faces_;
     std::vector<char> hasPoint_;
     std::vector<CellFigures> shapes_;
     std::vector<double> angles_;
+    std::vector<Point> centres_;
+    std::vector<Vector> areas_;
+    std::vector<Edge> edges_;
 };
 } // namespace
 
@@ -177,6 +252,7 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
     // Not above the threshold: the average's moves would undo the maximum's.
     const double allowedCos =
         std::cos(std::min(options.allowedWorstAngle, options.threshold) * pi / 180.0);
+    const double allowedEdgeCos = std::cos(options.allowedEdgeAngle * pi / 180.0);
     std::vector<label> bad;
     double worstCos = 1.0;
     scanFaces(mesh, geom, thresholdCos, &bad, worstCos);
@@ -255,7 +331,7 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<label> points = freePoints(badCells);
     res.nPoints = static_cast<label>(points.size());
 
-    Neighbourhood nb(mesh, addr, geom, options.softness);
+    Neighbourhood nb(mesh, addr, geom, options.softness, slide ? options.boundaryEdgeWeight : 0.0);
     Figures now, trial, probe;
     std::vector<char> movedHere(points.size(), 0);
     // Gauss-Seidel descent over points: lowerMax moves down the soft maximum and keeps a move
@@ -323,6 +399,9 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                             if (!(trial.sumOneMinusCos < now.sumOneMinusCos - 1e-12)) continue;
                             if (trial.worstCos < std::min(now.worstCos, allowedCos)) continue;
                         }
+                        // The layers' side faces: no edge past max(its angle, allowed).
+                        if (trial.worstEdgeCos < std::min(now.worstEdgeCos, allowedEdgeCos))
+                            continue;
                         bool ok = true;
                         for (std::size_t i = 0; ok && i < trial.skewness.size(); ++i)
                             ok = trial.skewness[i] <=

@@ -7,6 +7,8 @@
 // higher) and no cell's decomposition tets fall below SafeMove's quality. Those moves raise
 // the faces next to the worst: the points of the moved points' cells then move down the sum
 // of 1 - cos (the average) without the worst face around them passing the threshold.
+// With layers to come, the boundary edges (the prisms' side faces) count in the average and
+// are held to a bound as well.
 // Serial Gauss-Seidel over the points in ascending order: the result does not depend on the
 // thread count. The figures of a trial move are worked out for the point's cells only.
 #pragma once
@@ -43,6 +45,14 @@ struct WorstFacesOptions
     // ... unless their boundary faces turn by more than this (degrees) around them: on or
     // by a feature edge, sliding would round it off.
     double featureAngle = 30.0;
+    // With sliding boundary points and layers to come (as OrthogonaliserOptions): weight of a
+    // boundary edge, as the side faces of the prisms that will stand on it, in the average,
+    // and no move turns the worst edge around the point past max(its angle,
+    // allowedEdgeAngle). 0: edges do not count. Measured on elbow, socket (layers' coverage
+    // and average): without the edges, elbow lost 3.5 % of its coverage; 40 degrees gave
+    // lower averages than 25 or 30, weight 0.5 lower than 0 (no edge term), 1 or 2.
+    double boundaryEdgeWeight = 0.0;
+    double allowedEdgeAngle = 40.0;
 };
 
 struct WorstFacesResult

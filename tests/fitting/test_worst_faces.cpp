@@ -109,13 +109,12 @@ TEST(WorstFaces, SameResultWithOneAndTwoThreads)
     EXPECT_EQ(a.points, b.points);
 }
 
-TEST(WorstFaces, BoundaryPointsSlideOnTheSurface)
+namespace
 {
-    // The block fills the cube surface; the points inside each side are shaken within the
-    // side (the edges and corners stay), which tilts the faces of the cells along it.
-    const int n = 6;
-    const TriSurface box = test::boxSurface(n, 1.0, false);
-    const BruteForceNearest nearest(box);
+// The block fills the cube surface [-1, 1]^3; the points inside each side are shaken within
+// the side (the edges and corners stay), which tilts the faces of the cells along it.
+PolyMesh shakenSides(int n)
+{
     PolyMesh start = test::hexBlock(n, -1.0, 1.0);
     const double h = 2.0 / n;
     std::mt19937 gen(4);
@@ -137,6 +136,44 @@ TEST(WorstFaces, BoundaryPointsSlideOnTheSurface)
             if (d != axis) x[d] += u(gen);
         }
     }
+    return start;
+}
+
+// Worst angle (degrees) over the boundary edges between the line joining the centres of the
+// two boundary faces along it and the edge's normal in the surface: the non-orthogonality
+// of the side faces of prism layers standing on them.
+double worstBoundaryEdge(const PolyMesh& m)
+{
+    const MeshAddressing addr(m);
+    const FittingGeometry geom(m, addr);
+    double worst = 0.0;
+    for (label f = m.nInternalFaces(); f < m.nFaces(); ++f)
+    {
+        for (label g = f + 1; g < m.nFaces(); ++g)
+        {
+            std::vector<label> common;
+            for (label a : m.face(f))
+                for (label b : m.face(g))
+                    if (a == b) common.push_back(a);
+            if (common.size() != 2) continue;
+            const Vector n = (geom.faceAreas[f] + geom.faceAreas[g]).normalized();
+            Vector d = geom.faceCentre(g) - geom.faceCentre(f);
+            d -= d.dot(n) * n;
+            const Vector side = (m.points[common[1]] - m.points[common[0]]).cross(n);
+            const double c = std::abs(d.normalized().dot(side.normalized()));
+            worst = std::max(worst, std::acos(std::min(c, 1.0)) * 180.0 / pi);
+        }
+    }
+    return worst;
+}
+} // namespace
+
+TEST(WorstFaces, BoundaryPointsSlideOnTheSurface)
+{
+    const int n = 6;
+    const TriSurface box = test::boxSurface(n, 1.0, false);
+    const BruteForceNearest nearest(box);
+    const PolyMesh start = shakenSides(n);
     auto runWith = [&](bool slide, std::vector<Point>& points)
     {
         PolyMesh m = start;
@@ -172,4 +209,43 @@ TEST(WorstFaces, BoundaryPointsSlideOnTheSurface)
     EXPECT_GT(nSlid, 0);
     std::cout << "non-orthogonality max " << before << ", " << withoutSliding
               << " with the boundary points held, " << withSliding << " sliding\n";
+}
+
+TEST(WorstFaces, BoundaryEdgesHeldWhenTheyCount)
+{
+    // Layers to come: a regular surface mesh over shaken cells. Sliding the boundary points
+    // lowers the cells' worst faces but turns the boundary edges; with the edges counted, the
+    // worst edge around a sliding point may get worse only up to the allowed 5 degrees, so
+    // neither may the worst of the mesh.
+    const int n = 6;
+    const TriSurface box = test::boxSurface(n, 1.0, false);
+    const BruteForceNearest nearest(box);
+    PolyMesh start = test::hexBlock(n, -1.0, 1.0);
+    test::perturbInterior(start, MeshAddressing(start).isBoundaryPoint, 0.35 * 2.0 / n, 8);
+    const double before = worstBoundaryEdge(start);
+    ASSERT_LT(before, 1e-6);
+    auto runWith = [&](double edgeWeight, label& nSlid)
+    {
+        PolyMesh m = start;
+        WorstFacesOptions o;
+        o.threshold = 10.0;
+        o.slideBoundary = true;
+        o.boundaryEdgeWeight = edgeWeight;
+        o.allowedEdgeAngle = 5.0;
+        run(m, {}, o, &nearest);
+        const MeshAddressing addr(m);
+        nSlid = 0;
+        for (label p = 0; p < m.nPoints(); ++p)
+            nSlid += addr.isBoundaryPoint[p] && m.points[p] != start.points[p];
+        return worstBoundaryEdge(m);
+    };
+    label nSlidFree = 0, nSlidHeld = 0;
+    const double free = runWith(0.0, nSlidFree);
+    const double held = runWith(0.5, nSlidHeld);
+    EXPECT_GT(nSlidFree, 0);
+    EXPECT_GT(nSlidHeld, 0);
+    EXPECT_LE(held, 5.0 + 1e-9);
+    EXPECT_GT(free, 5.0);
+    std::cout << "worst boundary edge " << free << " without the edges, " << held << " with them ("
+              << nSlidFree << ", " << nSlidHeld << " points slid)\n";
 }
