@@ -1,8 +1,6 @@
 #include "fitting/SafeMove.hpp"
 
 #include <algorithm>
-#include <bit>
-#include <cstdint>
 
 #include <tbb/parallel_for.h>
 
@@ -36,36 +34,30 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     res.nRequested = static_cast<label>(moved.size());
     if (!inPlace) oldPos.clear();
     if (moved.empty()) return res;
-    // Many moved points (the smoother's whole-mesh moves): their indices by a bit per
-    // point and the count of set bits before each word, not a binary search per look-up
-    // (that was half of this function's own time); an eighth of a byte per point and a
-    // label per 64 points.
-    std::vector<std::uint64_t> movedBits;
-    std::vector<label> bitsBefore;
+    // Many moved points (the smoother's whole-mesh moves): the search for a point's index
+    // starts from where its block of 1024 point labels begins in moved, so it runs over a
+    // few kilobytes instead of the whole list (the binary search over all of it was half of
+    // this function's own time); a label per 1024 points.
+    constexpr int blockShift = 10;
+    std::vector<label> blockStart;
     if (moved.size() > 4096)
     {
-        const std::size_t nWords = std::size_t(mesh.nPoints()) / 64 + 1;
-        movedBits.assign(nWords, 0);
-        bitsBefore.resize(nWords);
-        for (label p : moved) movedBits[std::size_t(p) >> 6] |= std::uint64_t(1) << (p & 63);
-        label count = 0;
-        for (std::size_t w = 0; w < nWords; ++w)
-        {
-            bitsBefore[w] = count;
-            count += static_cast<label>(std::popcount(movedBits[w]));
-        }
+        const std::size_t nBlocks = (std::size_t(mesh.nPoints()) >> blockShift) + 2;
+        blockStart.assign(nBlocks, 0);
+        for (label p : moved) ++blockStart[(std::size_t(p) >> blockShift) + 1];
+        for (std::size_t b = 1; b < nBlocks; ++b) blockStart[b] += blockStart[b - 1];
     }
     auto movedIndex = [&](label p) -> label
     {
-        if (!movedBits.empty())
+        auto first = moved.begin(), last = moved.end();
+        if (!blockStart.empty())
         {
-            const std::size_t w = std::size_t(p) >> 6;
-            const std::uint64_t bit = std::uint64_t(1) << (p & 63);
-            if (!(movedBits[w] & bit)) return noLabel;
-            return bitsBefore[w] + static_cast<label>(std::popcount(movedBits[w] & (bit - 1)));
+            const std::size_t b = std::size_t(p) >> blockShift;
+            first = moved.begin() + blockStart[b];
+            last = moved.begin() + blockStart[b + 1];
         }
-        const auto it = std::lower_bound(moved.begin(), moved.end(), p);
-        return it != moved.end() && *it == p ? static_cast<label>(it - moved.begin()) : noLabel;
+        const auto it = std::lower_bound(first, last, p);
+        return it != last && *it == p ? static_cast<label>(it - moved.begin()) : noLabel;
     };
 
     // Every cell touching a moved point (ascending), with the quality it may not fall
@@ -130,7 +122,9 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
 
     std::vector<label> toCheck = affected;
     std::vector<char> bad;
-    std::vector<char> changed(moved.size(), 0);
+    // A bit per moved point, not a byte: this function holds the fitting's memory peak on
+    // a large mesh (the smoother's whole-band moves).
+    std::vector<bool> changed(moved.size(), false);
     std::vector<label> changedPoints; // moved indices, then points
     for (int round = 0;; ++round)
     {
@@ -158,7 +152,7 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                     const label k = movedIndex(v);
                     if (k != noLabel && scale[k] > 0.0 && !changed[k])
                     {
-                        changed[k] = 1;
+                        changed[k] = true;
                         changedPoints.push_back(k);
                     }
                 }
@@ -169,7 +163,7 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         std::sort(changedPoints.begin(), changedPoints.end());
         for (label& k : changedPoints)
         {
-            changed[k] = 0;
+            changed[k] = false;
             const label v = moved[k];
             if (scale[k] == 1.0f)
             {
