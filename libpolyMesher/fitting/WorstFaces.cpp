@@ -393,6 +393,11 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                         if (lowerMax)
                         {
                             if (!(trial.worstCos > now.worstCos + 1e-9)) continue;
+                            // The faces around may pay for the worst's gain, within a budget.
+                            if (trial.sumOneMinusCos >
+                                now.sumOneMinusCos +
+                                    options.sumBudget * (trial.worstCos - now.worstCos))
+                                continue;
                         }
                         else
                         {

@@ -3,14 +3,14 @@
 // cells (interior points, and boundary points on the surface away from feature edges, sliding
 // on it within their patch) moves, one at a time, down the gradient of a soft maximum of the
 // angles of the faces of its cells. A move is kept only when the worst angle over those faces
-// falls, no face's skewness rises above the bound (or above its own figure, if that is
-// higher) and no cell's decomposition tets fall below SafeMove's quality. Those moves raise
-// the faces next to the worst: the points of the moved points' cells then move down the sum
-// of 1 - cos (the average) without the worst face around them passing the threshold.
-// With layers to come, the boundary edges (the prisms' side faces) count in the average and
-// are held to a bound as well.
-// Serial Gauss-Seidel over the points in ascending order: the result does not depend on the
-// thread count. The figures of a trial move are worked out for the point's cells only.
+// falls, the sum of 1 - cos over them rises by no more than a budget, no face's skewness rises
+// above the bound (or above its own figure, if that is higher) and no cell's decomposition tets
+// fall below SafeMove's quality. Those moves raise the faces next to the worst: the points of the
+// moved points' cells then move down the sum of 1 - cos (the average) without the worst face around
+// them passing the threshold. With layers to come, the boundary edges (the prisms' side faces)
+// count in the average and are held to a bound as well. Serial Gauss-Seidel over the points in
+// ascending order: the result does not depend on the thread count. The figures of a trial move are
+// worked out for the point's cells only.
 #pragma once
 
 #include <vector>
@@ -28,6 +28,12 @@ struct WorstFacesOptions
     // Sweeps over those points; each point takes at most nSteps moves per sweep.
     int nSweeps = 4;
     int nSteps = 6;
+    // A move of those sweeps may raise the sum of 1 - cos over the faces around the point by
+    // at most this many times the worst face's gain in 1 - cos. Measured (cutCube, elbow,
+    // asmo, NACA0012, propellerTip): without the budget, the average rose on elbow and
+    // NACA0012 (7.32 -> 7.41, 1.8 -> 2.1); 0 and 1 left cutCube's and asmo's maximum higher
+    // (45.6, 49.5 at 0) than 3 (40.2, 40.5), at about the same averages.
+    double sumBudget = 3.0;
     // Then sweeps over the points of the moved points' cells that lower the average; a move
     // may raise the worst face around the point only while it stays below this (degrees)
     // and the threshold.
