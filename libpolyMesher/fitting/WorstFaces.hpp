@@ -36,8 +36,10 @@ struct WorstFacesOptions
     double sumBudget = 3.0;
     // Then sweeps over the points of the moved points' cells that lower the average; a move
     // may raise the worst face around the point only while it stays below this (degrees)
-    // and the threshold.
-    int nAverageSweeps = 2;
+    // and the threshold. One sweep, not two: the second was half of the step's time
+    // (elbow 4.4 -> 1.9 s, socket 3.2 -> 1.2 s under load) for averages 0.03 to 0.1
+    // degrees lower (elbow 7.39 against 7.29, socket 6.33 against 6.26, asmo 3.35 / 3.27).
+    int nAverageSweeps = 1;
     double allowedWorstAngle = 25.0;
     // A move may not raise a face's skewness above this (nor above its own, if higher).
     double maxSkewness = 2.5;
