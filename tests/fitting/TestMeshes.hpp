@@ -192,4 +192,16 @@ inline void perturbInterior(PolyMesh& m, const std::vector<char>& isBoundary, do
         if (!isBoundary[p]) m.points[p] += d;
     }
 }
+
+// The unit block of n^3 hexahedra with its interior points jittered by up to amplitude of
+// the spacing (the orthogonaliser's and the worst-face step's test mesh).
+inline PolyMesh jitteredBlock(int n, double amplitude, unsigned seed)
+{
+    PolyMesh m = hexBlock(n, 0.0, 1.0);
+    std::vector<char> isBoundary(m.nPoints(), 0);
+    for (label f = m.nInternalFaces(); f < m.nFaces(); ++f)
+        for (label v : m.face(f)) isBoundary[v] = 1;
+    perturbInterior(m, isBoundary, amplitude / n, seed);
+    return m;
+}
 } // namespace pm::test

@@ -17,14 +17,6 @@ using namespace pm;
 
 namespace
 {
-PolyMesh jitteredBlock(int n, double amplitude, unsigned seed)
-{
-    PolyMesh m = test::hexBlock(n, 0.0, 1.0);
-    MeshAddressing addr(m);
-    test::perturbInterior(m, addr.isBoundaryPoint, amplitude / n, seed);
-    return m;
-}
-
 OrthogonaliserResult run(PolyMesh& m, const std::vector<char>& fixed, int nThreads = 2)
 {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, nThreads);
@@ -36,7 +28,7 @@ OrthogonaliserResult run(PolyMesh& m, const std::vector<char>& fixed, int nThrea
 
 TEST(Orthogonaliser, LowersAverageWithoutRaisingMaximum)
 {
-    PolyMesh m = jitteredBlock(8, 0.3, 11);
+    PolyMesh m = test::jitteredBlock(8, 0.3, 11);
     const MeshStats before = meshStats(m, MeshAddressing(m));
     ASSERT_EQ(before.nInvertedTets, 0);
     ASSERT_GT(before.avgNonOrtho, 5.0); // the jitter really spoils it
@@ -64,7 +56,7 @@ TEST(Orthogonaliser, OrthogonalMeshStays)
 
 TEST(Orthogonaliser, FixedAndBoundaryPointsStay)
 {
-    PolyMesh m = jitteredBlock(6, 0.3, 3);
+    PolyMesh m = test::jitteredBlock(6, 0.3, 3);
     const MeshAddressing addr(m);
     std::vector<char> fixed(m.nPoints(), 0);
     for (label p = 0; p < m.nPoints(); p += 3) fixed[p] = 1;
@@ -162,7 +154,7 @@ TEST(Orthogonaliser, BoundaryEdgesTurnNormalToTheFaceCentreLine)
 
 TEST(Orthogonaliser, SameResultWithOneAndTwoThreads)
 {
-    PolyMesh a = jitteredBlock(8, 0.4, 5);
+    PolyMesh a = test::jitteredBlock(8, 0.4, 5);
     PolyMesh b = a;
     run(a, {}, 1);
     run(b, {}, 2);

@@ -17,14 +17,6 @@ using namespace pm;
 
 namespace
 {
-PolyMesh jitteredBlock(int n, double amplitude, unsigned seed)
-{
-    PolyMesh m = test::hexBlock(n, 0.0, 1.0);
-    MeshAddressing addr(m);
-    test::perturbInterior(m, addr.isBoundaryPoint, amplitude / n, seed);
-    return m;
-}
-
 WorstFacesOptions lowThreshold()
 {
     WorstFacesOptions o;
@@ -49,7 +41,7 @@ WorstFacesResult run(PolyMesh& m, const std::vector<char>& fixed, const WorstFac
 
 TEST(WorstFaces, LowersMaximumWithoutRaisingAverage)
 {
-    PolyMesh m = jitteredBlock(8, 0.35, 5);
+    PolyMesh m = test::jitteredBlock(8, 0.35, 5);
     const MeshStats before = meshStats(m, MeshAddressing(m));
     ASSERT_EQ(before.nInvertedTets, 0);
     ASSERT_GT(before.maxNonOrtho, 30.0); // the jitter really spoils it
@@ -80,7 +72,7 @@ TEST(WorstFaces, OrthogonalMeshStays)
 
 TEST(WorstFaces, FixedAndBoundaryPointsStay)
 {
-    PolyMesh m = jitteredBlock(6, 0.35, 3);
+    PolyMesh m = test::jitteredBlock(6, 0.35, 3);
     const MeshAddressing addr(m);
     std::vector<char> fixed(m.nPoints(), 0);
     for (label p = 0; p < m.nPoints(); p += 3) fixed[p] = 1;
@@ -100,7 +92,7 @@ TEST(WorstFaces, FixedAndBoundaryPointsStay)
 
 TEST(WorstFaces, SameResultWithOneAndTwoThreads)
 {
-    PolyMesh a = jitteredBlock(8, 0.35, 9);
+    PolyMesh a = test::jitteredBlock(8, 0.35, 9);
     PolyMesh b = a;
     const WorstFacesResult ra = run(a, {}, lowThreshold(), nullptr, 1);
     const WorstFacesResult rb = run(b, {}, lowThreshold(), nullptr, 2);
