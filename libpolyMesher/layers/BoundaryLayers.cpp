@@ -118,11 +118,24 @@ BoundaryLayerSettings readBoundaryLayerSettings(const Dictionary& bl,
     BoundaryLayerSettings s;
     PatchLayerSettings global;
     readPatchSettings(bl, global);
+    auto where = [&](const char* key)
+    {
+        const Entry* e = bl.find(key);
+        return e ? e->file() + ":" + std::to_string(e->line()) : std::string("boundaryLayers");
+    };
     s.thicknessFraction = bl.getOrDefault<double>("thicknessFraction", s.thicknessFraction);
     if (!(s.thicknessFraction > 0.0 && s.thicknessFraction < 0.9))
     {
-        fatal("boundaryLayers thicknessFraction " + std::to_string(s.thicknessFraction) +
-              " must be in (0, 0.9)");
+        fatal(where("thicknessFraction") + ": boundaryLayers thicknessFraction " +
+              std::to_string(s.thicknessFraction) + " must be in (0, 0.9)");
+    }
+    s.targetNonOrthogonality =
+        bl.getOrDefault<double>("targetNonOrthogonality", s.targetNonOrthogonality);
+    // Below 20 degrees hardly a prism on a fitted boundary would pass; 90 is no bound.
+    if (!(s.targetNonOrthogonality >= 20.0 && s.targetNonOrthogonality < 90.0))
+    {
+        fatal(where("targetNonOrthogonality") + ": boundaryLayers targetNonOrthogonality " +
+              std::to_string(s.targetNonOrthogonality) + " must be in [20, 90) degrees");
     }
     s.patches.assign(patches.size(), global);
     if (const Dictionary* per = bl.findDict("patchBoundaryLayers"))

@@ -70,8 +70,8 @@ struct BoundaryLayerSettings
 };
 
 // From meshDict's boundaryLayers { nLayers; thicknessRatio; maxFirstLayerThickness;
-// thicknessFraction; patchBoundaryLayers { <patch name or regex> { ... } } } for the
-// patches of mesh. Bad values are fatal errors naming the file and line.
+// thicknessFraction; targetNonOrthogonality; patchBoundaryLayers { <patch name or regex>
+// { ... } } } for the patches of mesh. Bad values are fatal errors naming the file and line.
 BoundaryLayerSettings readBoundaryLayerSettings(const Dictionary& boundaryLayers,
                                                 const std::vector<Patch>& patches);
 

@@ -223,6 +223,11 @@ TEST(BoundaryLayers, DictionaryAsCfMeshWritesIt)
     EXPECT_DOUBLE_EQ(s.patches[3].thicknessRatio, 1.3);
     EXPECT_EQ(s.patches[5].nLayers, 0);
     EXPECT_TRUE(s.any());
+    EXPECT_DOUBLE_EQ(s.targetNonOrthogonality, BoundaryLayerSettings{}.targetNonOrthogonality);
+    EXPECT_DOUBLE_EQ(readBoundaryLayerSettings(
+                         Dictionary::parse("targetNonOrthogonality 42;", "meshDict"), box.patches)
+                         .targetNonOrthogonality,
+                     42.0);
 }
 
 // The fitting weighs the boundary edges when layers will come: asked for globally or by a
@@ -241,7 +246,8 @@ TEST(BoundaryLayers, BadDictionaryValuesNameTheLine)
 {
     const std::vector<Patch> none;
     for (const char* text : {"nLayers -1;", "thicknessRatio 0.5;", "maxFirstLayerThickness 0;",
-                             "patchBoundaryLayers { walls 3; }",
+                             "thicknessFraction 0.95;", "targetNonOrthogonality 95;",
+                             "targetNonOrthogonality 5;", "patchBoundaryLayers { walls 3; }",
                              "patchBoundaryLayers { walls { thicknessRatio 0; } }"})
     {
         const Dictionary d = Dictionary::parse(std::string("\n") + text, "meshDict");
@@ -252,7 +258,8 @@ TEST(BoundaryLayers, BadDictionaryValuesNameTheLine)
         }
         catch (const FatalError& e)
         {
-            EXPECT_NE(std::string(e.what()).find("meshDict"), std::string::npos) << e.what();
+            // The value sits on the dictionary's second line.
+            EXPECT_NE(std::string(e.what()).find("meshDict:2"), std::string::npos) << e.what();
         }
     }
 }
