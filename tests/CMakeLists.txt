@@ -14,6 +14,7 @@ if(POLYMESHER_TESTS)
     if(sources)
       add_executable(test_${module} ${sources})
       target_link_libraries(test_${module} PRIVATE pm_${module} GTest::gtest GTest::gtest_main)
+      target_include_directories(test_${module} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
       target_compile_definitions(test_${module} PRIVATE
         PM_SOURCE_DIR="${PM_SOURCE_DIR}" PM_SHARED_DIR="${PM_SHARED_DIR}"
         PM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
@@ -26,6 +27,7 @@ if(POLYMESHER_TESTS)
   if(integrationSources)
     add_executable(test_integration ${integrationSources})
     target_link_libraries(test_integration PRIVATE libpolyMesher GTest::gtest GTest::gtest_main)
+    target_include_directories(test_integration PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(test_integration PRIVATE
       PM_SOURCE_DIR="${PM_SOURCE_DIR}" PM_SHARED_DIR="${PM_SHARED_DIR}"
       PM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")

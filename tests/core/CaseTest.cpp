@@ -7,6 +7,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "TestScratch.hpp"
 #include "core/ArgList.hpp"
 #include "core/Case.hpp"
 #include "core/Error.hpp"
@@ -18,8 +19,7 @@ namespace
 {
 fs::path freshDir(const std::string& name)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_case_" + name + "_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("case_" + name);
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 
+#include "TestScratch.hpp"
 #include "core/Dictionary.hpp"
 #include "core/Error.hpp"
 
@@ -48,8 +49,7 @@ bool contains(const std::string& text, const std::string& part)
 // A fresh directory for files of one test.
 fs::path tempDir(const std::string& name)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_core_" + name + "_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("core_" + name);
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "TestScratch.hpp"
 #include "core/Dictionary.hpp"
 
 using namespace pm;
@@ -77,8 +78,7 @@ Dictionary expandedByOpenFoam(const fs::path& file, const fs::path& work)
 
 fs::path workDir()
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_core_foamDictionary_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("core_foamDictionary");
     fs::create_directories(dir);
     return dir;
 }

@@ -15,6 +15,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "TestScratch.hpp"
+
 namespace fs = std::filesystem;
 
 namespace
@@ -78,8 +80,7 @@ std::string readFile(const fs::path& p)
 // 12 digits), optionally made 3-D with walls instead of empty front and back.
 fs::path makeCavity(const std::string& name, bool threeD)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_checkMesh_" + name + "_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("checkMesh_" + name);
     fs::remove_all(dir);
     fs::create_directories(dir);
     fs::copy(tutorials / "incompressible/icoFoam/cavity/cavity/system", dir / "system",

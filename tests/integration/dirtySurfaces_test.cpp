@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "IntegrationHelpers.hpp"
+#include "TestScratch.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,8 +41,7 @@ constexpr double sphereVolume(double r)
 // A case in a directory of its own (tests run in parallel processes).
 fs::path writeCase(const std::string& name, const TriSurface& surface, const std::string& dict)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_dirty_" + name + "_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("dirty_" + name);
     fs::remove_all(dir);
     fs::create_directories(dir / "system");
     fs::create_directories(dir / "constant" / "triSurface");

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "../fitting/CurveCoverage.hpp"
+#include "TestScratch.hpp"
 
 #include "IntegrationHelpers.hpp"
 
@@ -41,8 +42,7 @@ const fs::path sharedDir = PM_SHARED_DIR;
 
 fs::path scratchDir(const std::string& name)
 {
-    const fs::path to =
-        fs::temp_directory_path() / ("pm_features_" + name + "_" + std::to_string(::getpid()));
+    const fs::path to = pm::test::scratchPath("features_" + name);
     fs::remove_all(to);
     fs::create_directories(to / "system");
     return to;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "../fitting/TestMeshes.hpp"
+#include "TestScratch.hpp"
 #include "fitting/CellGeometry.hpp"
 #include "fitting/Projection.hpp"
 #include "mesh/PolyMeshIO.hpp"
@@ -58,8 +59,7 @@ void writeStl(const TriSurface& s, const fs::path& file)
 fs::path makeCase(const std::string& name, const TriSurface& surf,
                   const std::string& renameBoundary)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_fitBoundary_" + name + "_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("fitBoundary_" + name);
     fs::remove_all(dir);
     writeText(dir / "system/controlDict",
               foamHeader("dictionary", "controlDict") +

@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "TestScratch.hpp"
 #include "core/Error.hpp"
 #include "mesh/MeshBuilders.hpp"
 #include "mesh/PolyMeshIO.hpp"
@@ -28,8 +29,7 @@ const fs::path cavityTutorial =
 
 fs::path scratch(const std::string& name)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_meshIO_" + std::to_string(::getpid())) / name;
+    const fs::path dir = pm::test::scratchPath("meshIO") / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "IntegrationHelpers.hpp"
+#include "TestScratch.hpp"
 #include "core/Log.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfacePrimitives.hpp"
@@ -36,8 +37,7 @@ std::string slurp(const fs::path& p)
 // A writable copy of the case: system/ copied, the rest linked.
 fs::path copyCase(const fs::path& src)
 {
-    const fs::path dst = fs::temp_directory_path() / ("pm_octreeMesh_" + src.filename().string() +
-                                                      "_" + std::to_string(::getpid()));
+    const fs::path dst = pm::test::scratchPath("octreeMesh_" + src.filename().string());
     fs::remove_all(dst);
     fs::create_directories(dst / "system");
     for (const auto& e : fs::directory_iterator(src))
@@ -135,8 +135,7 @@ INSTANTIATE_TEST_SUITE_P(SharedCases, OctreeMeshCase,
 
 TEST(OctreeMesh, BadMeshDictStopsBeforeAnyWork)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_octreeMesh_bad_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("octreeMesh_bad");
     fs::remove_all(dir);
     fs::create_directories(dir / "system");
     std::ofstream(dir / "system" / "meshDict")
@@ -189,8 +188,7 @@ namespace
 // A case with a small closed box surface and the given meshDict body.
 fs::path boxCase(const std::string& name, const std::string& dictBody)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_octreeMesh_" + name + "_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("octreeMesh_" + name);
     fs::remove_all(dir);
     fs::create_directories(dir / "system");
     pm::setInfoQuiet(true);

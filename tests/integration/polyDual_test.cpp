@@ -13,6 +13,7 @@
 #include <string>
 
 #include "../dual/TetFixtures.hpp"
+#include "TestScratch.hpp"
 #include "mesh/PolyMeshIO.hpp"
 
 namespace fs = std::filesystem;
@@ -62,8 +63,7 @@ bool haveOpenFoam()
 
 fs::path freshCase(const std::string& name)
 {
-    const fs::path dir =
-        fs::temp_directory_path() / ("pm_polyDual_" + name + "_" + std::to_string(::getpid()));
+    const fs::path dir = pm::test::scratchPath("polyDual_" + name);
     fs::remove_all(dir);
     fs::create_directories(dir / "constant");
     writeFoamFiles(dir);
@@ -237,8 +237,7 @@ TEST(PolyDualUtility, SharedCaseTemplates)
         // PM_POLYDUAL_CASES to include it here.
         if (!only && name == "sawOctree") continue;
         if (!fs::exists(entry.path() / "system/meshDict")) continue;
-        const fs::path dir = fs::temp_directory_path() /
-                             ("pm_polyDual_case_" + name + "_" + std::to_string(::getpid()));
+        const fs::path dir = pm::test::scratchPath("polyDual_case_" + name);
         fs::remove_all(dir);
         fs::copy(entry.path(), dir, fs::copy_options::recursive);
         writeFoamFiles(dir);

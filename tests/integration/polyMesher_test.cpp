@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "IntegrationHelpers.hpp"
+#include "TestScratch.hpp"
 
 #include <unistd.h>
 
@@ -39,8 +40,7 @@ std::string openFoam(const std::string& command)
 fs::path scratchCase(const fs::path& from, const std::string& name)
 {
     // Tests run in parallel processes, several on the same tutorial: one directory each.
-    const fs::path to =
-        fs::temp_directory_path() / ("pm_workflow_" + name + "_" + std::to_string(::getpid()));
+    const fs::path to = pm::test::scratchPath("workflow_" + name);
     fs::remove_all(to);
     fs::create_directories(to);
     fs::copy(from, to, fs::copy_options::recursive);

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "TestScratch.hpp"
 #include "surface/FeatureEdges.hpp"
 #include "surface/SurfaceDiagnostics.hpp"
 #include "surface/SurfaceIO.hpp"
@@ -47,8 +48,7 @@ std::vector<fs::path> sharedStls()
 
 fs::path scratch(const std::string& name)
 {
-    const fs::path d =
-        fs::temp_directory_path() / ("pm_surface_it_" + std::to_string(::getpid())) / name;
+    const fs::path d = pm::test::scratchPath("surface_it") / name;
     fs::remove_all(d);
     fs::create_directories(d);
     return d;

@@ -11,38 +11,16 @@
 
 #include <unistd.h>
 
+#include "TestScratch.hpp"
 #include "mesh/PolyMesh.hpp"
 
 namespace pm::test
 {
-inline std::filesystem::path scratchRoot()
-{
-    return std::filesystem::temp_directory_path() / ("pm_mesh_test_" + std::to_string(::getpid()));
-}
-
-// Removes the scratch directories after a run in which every test passed (kept for
-// inspection otherwise).
-class ScratchCleanup : public ::testing::Environment
-{
-public:
-    void TearDown() override
-    {
-        if (::testing::UnitTest::GetInstance()->Passed())
-        {
-            std::error_code ec;
-            std::filesystem::remove_all(scratchRoot(), ec);
-        }
-    }
-};
-inline ::testing::Environment* const scratchCleanup =
-    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
-
 inline std::filesystem::path scratchDir(const std::string& name)
 {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::filesystem::path dir =
-        std::filesystem::temp_directory_path() / ("pm_mesh_test_" + std::to_string(::getpid())) /
-        (std::string(info->test_suite_name()) + "." + info->name() + "." + name);
+        scratchPath(std::string(info->test_suite_name()) + "." + info->name() + "." + name);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

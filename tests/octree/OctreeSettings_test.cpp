@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "TestScratch.hpp"
 #include "core/Dictionary.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
@@ -20,7 +21,7 @@ struct CaseDir
     fs::path dir;
     CaseDir()
     {
-        dir = fs::temp_directory_path() / ("pm_octree_settings_" + std::to_string(::getpid()));
+        dir = pm::test::scratchPath("octree_settings");
         fs::create_directories(dir);
         std::ofstream(dir / "geom.stl") << "solid a\nendsolid a\n";
     }

@@ -15,6 +15,7 @@
 #include <regex>
 #include <set>
 
+#include "TestScratch.hpp"
 #include "core/Dictionary.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
@@ -455,7 +456,7 @@ TEST(Octree, ProximityRefinementOpensAThinGap)
 TEST(Octree, EdgeMeshRefinementAndReader)
 {
     Quiet q;
-    const auto dir = std::filesystem::temp_directory_path() / "pm_octree_edges";
+    const auto dir = pm::test::scratchPath("octree_edges");
     std::filesystem::create_directories(dir);
     const auto file = dir / "line.eMesh";
     {
@@ -493,7 +494,7 @@ TEST(Octree, VTKOfTheLeaves)
     const TriSurface box = makeBox(Point(0, 0, 0), Point(1, 1, 1), 1, "walls");
     Octree t(box, basicSettings(0.5));
     t.build();
-    const auto file = std::filesystem::temp_directory_path() / "pm_octree_leaves.vtk";
+    const auto file = pm::test::scratchPath("octree_leaves.vtk");
     writeOctreeVTK(t.keptLeaves(), file);
     std::ifstream is(file);
     std::string line;

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "TestScratch.hpp"
 #include "core/Error.hpp"
 #include "mesh/MeshBuilders.hpp"
 #include "quality/MeshQuality.hpp"
@@ -77,8 +78,7 @@ std::string readAll(const fs::path& file)
 
 fs::path scratchDir(const std::string& name)
 {
-    const fs::path d =
-        fs::temp_directory_path() / ("pm_report_" + name + "_" + std::to_string(::getpid()));
+    const fs::path d = pm::test::scratchPath("report_" + name);
     fs::remove_all(d);
     return d;
 }

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "SurfaceTestUtils.hpp"
+#include "TestScratch.hpp"
 #include "core/Error.hpp"
 #include "surface/SurfaceIO.hpp"
 
@@ -15,7 +16,7 @@ namespace
 {
 fs::path tmpDir()
 {
-    const fs::path d = fs::temp_directory_path() / ("pm_surface_io_" + std::to_string(::getpid()));
+    const fs::path d = pm::test::scratchPath("surface_io");
     fs::create_directories(d);
     return d;
 }

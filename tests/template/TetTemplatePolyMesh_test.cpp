@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "TemplateTestTrees.hpp"
+#include "TestScratch.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "mesh/PolyMeshIO.hpp"
@@ -137,8 +138,7 @@ std::string runFoamCheckMesh(const fs::path& dir)
 
 fs::path tmpCase(const std::string& name)
 {
-    const fs::path d =
-        fs::temp_directory_path() / ("pm_template_" + name + "_" + std::to_string(::getpid()));
+    const fs::path d = pm::test::scratchPath("template_" + name);
     fs::remove_all(d);
     fs::create_directories(d);
     return d;
