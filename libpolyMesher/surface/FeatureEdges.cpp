@@ -1,30 +1,16 @@
 #include "surface/FeatureEdges.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "core/Log.hpp"
+#include "core/NumberText.hpp"
 #include "surface/SurfaceEdges.hpp"
 
 namespace pm
 {
 namespace
 {
-void appendNumber(std::string& out, double v)
-{
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-    out.append(buf, r.ptr);
-}
-
-void appendLabel(std::string& out, long long v)
-{
-    char buf[24];
-    const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-    out.append(buf, r.ptr);
-}
-
 // Points used by the feature edges, ascending, and the surface-to-local numbering.
 std::vector<label> featurePoints(const TriSurface& s, const FeatureEdges& f,
                                  std::vector<label>& local)

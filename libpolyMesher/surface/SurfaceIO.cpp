@@ -14,6 +14,7 @@
 
 #include "core/Error.hpp"
 #include "core/Log.hpp"
+#include "core/NumberText.hpp"
 
 namespace pm
 {
@@ -137,20 +138,6 @@ Point readPointWords(Words& w, const std::string& src, int line, const char* wha
         p[d] = v;
     }
     return p;
-}
-
-void appendNumber(std::string& out, double v)
-{
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-    out.append(buf, r.ptr);
-}
-
-void appendLabel(std::string& out, long long v)
-{
-    char buf[24];
-    const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-    out.append(buf, r.ptr);
 }
 
 void appendPoint(std::string& out, const Point& p, char sep = ' ')
