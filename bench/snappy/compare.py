@@ -2,6 +2,7 @@
 """polyMesher against OpenFOAM's snappyHexMesh on the same surface, in one run.
 
     bench/snappy/compare.py CASE [CASE ...] [--work DIR] [--threads N] [--scale S] [--bin DIR]
+                            [--snappy-procs N]
 
 CASE is a case directory holding system/meshDict and the surface it names (for example
 ../shared/cases/elbow_90degree). For each case: polyMesher meshes it with its meshDict
@@ -18,6 +19,9 @@ additionalRefinementLevels) by S: up to S^3 times the cells of the case as given
 where the cells are mostly boundary refinement; sizes snap to octree levels: the cut cube
 has 2.5 times the cells at S=1.5, 21 times at S=4). snappy is then tuned to that count.
 --bin is where polyMesher, surfaceConvert and surfaceInsidePoint are (default build/bin).
+--snappy-procs N also runs the tuned snappy case on N MPI processes, as a user with N cores
+would (polyMesher uses every core by --threads; snappy alone runs on one), and gives that
+ratio as well.
 """
 import argparse
 import math
@@ -280,6 +284,35 @@ def run_snappy(case, work, target_cells, threads):
     return result
 
 
+def run_snappy_parallel(work, procs):
+    """snappyHexMesh again on the tuned case, as a user with procs cores would run it:
+    decomposePar, mpirun -np procs snappyHexMesh -parallel, reconstructParMesh. The time
+    includes all four steps; the peak is the sum of the processes' peaks, bounded above by
+    procs times the largest one, which is what /usr/bin/time sees of mpirun."""
+    d = os.path.join(work, "snappy")
+    shutil.rmtree(os.path.join(d, "constant", "polyMesh"), ignore_errors=True)
+    for entry in os.listdir(d):
+        if entry.startswith("processor"):
+            shutil.rmtree(os.path.join(d, entry))
+    write(os.path.join(d, "system", "decomposeParDict"), "decomposeParDict",
+          f"numberOfSubdomains {procs};\nmethod simple;\n"
+          f"simpleCoeffs {{ n ({procs} 1 1); delta 0.001; }}\n")
+    env_root = dict(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    os.environ.update(env_root)
+    ENV.update(env_root)
+    t0, k0, _ = run_timed(["blockMesh", "-case", d], d, os.path.join(d, "log.blockMesh.parallel"))
+    t1, k1, _ = run_timed(["decomposePar", "-force", "-case", d], d,
+                          os.path.join(d, "log.decomposePar"))
+    t2, k2, _ = run_timed(["mpirun", "-np", str(procs), "snappyHexMesh", "-parallel",
+                           "-overwrite", "-case", d], d,
+                          os.path.join(d, "log.snappyHexMesh.parallel"))
+    t3, k3, _ = run_timed(["reconstructParMesh", "-constant", "-case", d], d,
+                          os.path.join(d, "log.reconstructParMesh"))
+    q = of_checkmesh(d)
+    q.update(seconds=t0 + t1 + t2 + t3, peakKiB=max(k0, k1, procs * k2, k3))
+    return q
+
+
 def main():
     global BIN
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -290,6 +323,9 @@ def main():
                     help="keep the meshDict's boundaryLayers for polyMesher")
     ap.add_argument("--scale", type=float, default=1.0,
                     help="divide polyMesher's cell sizes by S (up to S^3 more cells)")
+    ap.add_argument("--snappy-procs", type=int, default=1,
+                    help="also run snappyHexMesh on N MPI processes (decomposePar, "
+                         "mpirun, reconstructParMesh) and give that ratio too")
     ap.add_argument("--bin", default=BIN,
                     help="directory of polyMesher, surfaceConvert, surfaceInsidePoint")
     args = ap.parse_args()
@@ -303,16 +339,21 @@ def main():
         os.makedirs(work, exist_ok=True)
         pm = run_polymesher(case, work, args.threads, args.layers, args.scale)
         sn = run_snappy(case, work, pm["cells"] or 1, args.threads)
-        rows.append((name, pm, sn))
-        print(f"{name}: polyMesher {pm}\n{name}: snappyHexMesh {sn}", file=sys.stderr)
+        snp = run_snappy_parallel(work, args.snappy_procs) if args.snappy_procs > 1 else None
+        rows.append((name, pm, sn, snp))
+        print(f"{name}: polyMesher {pm}\n{name}: snappyHexMesh {sn}\n"
+              f"{name}: snappyHexMesh parallel {snp}", file=sys.stderr)
 
     def fmt(x, f="{:.3g}"):
         return "-" if x is None else f.format(x)
 
     print(f"| case (scale S={args.scale:g}) | mesher | cells | time [s] | cells/s | peak [MiB] | KiB/cell | max non-orth | avg non-orth | max skew | checkMesh |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for name, pm, sn in rows:
-        for label, r in (("polyMesher", pm), ("snappyHexMesh", sn)):
+    for name, pm, sn, snp in rows:
+        meshers = [("polyMesher", pm), ("snappyHexMesh", sn)]
+        if snp:
+            meshers.append((f"snappyHexMesh, {args.snappy_procs} processes", snp))
+        for label, r in meshers:
             cells = r["cells"] or 0
             print(f"| {name} | {label} | {cells} | {r['seconds']:.1f} | {cells / r['seconds']:.0f} | "
                   f"{r['peakKiB'] / 1024:.0f} | {r['peakKiB'] / max(cells, 1):.2f} | {fmt(r['maxNonOrth'])} | "
@@ -320,6 +361,12 @@ def main():
         speed = (pm["cells"] / pm["seconds"]) / max(sn["cells"] / sn["seconds"], 1e-9)
         print(f"| {name} | ratio polyMesher/snappy | | | speed x{speed:.2f} | "
               f"memory/cell x{(pm['peakKiB'] / pm['cells']) / (sn['peakKiB'] / sn['cells']):.2f} | | | | | |")
+        if snp:
+            speed = (pm["cells"] / pm["seconds"]) / max(snp["cells"] / snp["seconds"], 1e-9)
+            print(f"| {name} | ratio polyMesher/snappy on {args.snappy_procs} processes | | | "
+                  f"speed x{speed:.2f} | memory/cell x"
+                  f"{(pm['peakKiB'] / pm['cells']) / (snp['peakKiB'] / snp['cells']):.2f} "
+                  f"(bound) | | | | | |")
 
 
 if __name__ == "__main__":
