@@ -158,6 +158,26 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
                << r.worstAfter << " degrees\n";
         logStep("worst faces", mesh, addr, geom, t, statsCache);
     }
+    if (options.reproject)
+    {
+        t.reset();
+        ReprojectionOptions o = options.reprojection;
+        o.worstFaces = options.worstFaces;
+        o.worstFaces.slideBoundary = true;
+        o.worstFaces.boundaryEdgeWeight = options.orthogonaliser.boundaryEdgeWeight;
+        o.guard = options.guard;
+        const ReprojectionResult r = reprojectOffSurfacePoints(mesh, addr, fixed, surface, o, geom);
+        if (r.nRounds > 0)
+        {
+            info() << "    reprojection: " << r.nAboveToleranceBefore << " points farther than "
+                   << fidelityTolerance << " of the local size from the surface ("
+                   << r.nOffSurfaceBefore << " off it) -> " << r.nAboveToleranceAfter << " in "
+                   << r.nRounds << " rounds; " << r.nFull << " moves onto the surface, "
+                   << r.nPartial << " part of the way, " << r.nBlended
+                   << " points moved back for quality\n";
+            logStep("reprojected", mesh, addr, geom, t, statsCache);
+        }
+    }
     t.reset();
     const UntanglerResult ur = untangle(mesh, addr, fixed, options.untangling, geom);
     for (const std::string& line : ur.releaseLog) warning("fitBoundary: " + names(line));

@@ -13,6 +13,7 @@
 #include "fitting/Orthogonaliser.hpp"
 #include "fitting/Projection.hpp"
 #include "fitting/QualityGuard.hpp"
+#include "fitting/Reprojection.hpp"
 #include "fitting/Smoother.hpp"
 #include "fitting/Untangler.hpp"
 #include "fitting/WorstFaces.hpp"
@@ -47,6 +48,10 @@ struct BoundaryFitterOptions
     // the worst angle (boundary points slide on the surface).
     bool lowerWorstFaces = true;
     WorstFacesOptions worstFaces;
+    // Then the boundary points still off the surface are put on it (Reprojection), with the
+    // worst-face step's options for the cells around them.
+    bool reproject = true;
+    ReprojectionOptions reprojection;
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;
