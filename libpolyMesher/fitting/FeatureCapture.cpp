@@ -285,6 +285,7 @@ struct MoveOutcome
 {
     label nReached = 0;
     label nGaveUp = 0;
+    label nAlone = 0; // of the reached: moved on their own at the end
     label worstPoint = noLabel;
     double worstDistance = 0.0;
     // Seconds in the moves, the boundary relaxation, the smoothing, beforeGuard (the
@@ -378,6 +379,48 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
         // the move needed the smoothing after the first.
         step(left, 0.5, 3 + 2 * (retry + 1));
         step(left, 1.0, 3 + 2 * (retry + 1));
+    }
+    // Last, each point still held back on its own, every other point where it is: a point
+    // is often held back by a neighbour's move in the same step (SafeMove cuts the moves of
+    // all the points of a failing cell, and the guard blends them all back), and alone it can
+    // reach its place (cut cube: 54 -> 29 of 819 samples off mesh edges). A point that gets
+    // part of the way only goes back (off its target is off its curve).
+    if (options.nSinglePasses > 0 && !left.empty())
+    {
+        Timer clock;
+        PointJournal before(mesh.nPoints());
+        std::vector<label> one(1);
+        std::vector<Point> trial(1);
+        for (int pass = 0; pass < options.nSinglePasses; ++pass)
+        {
+            for (label p : left)
+            {
+                const Point from = mesh.points[p];
+                const Point& to = targetOf(p);
+                if (from == to) continue;
+                for (label q : before.points) before.recorded[q] = 0;
+                before.points.clear();
+                before.start.clear();
+                const JournalScope recording(geom, before);
+                one[0] = p;
+                trial[0] = to;
+                moveSafely(mesh, addr, one, trial, options.safe, geom);
+                if (mesh.points[p] != to)
+                {
+                    if (mesh.points[p] == from) continue;
+                    geom.recordStart(p, mesh.points[p]);
+                    mesh.points[p] = from;
+                    geom.update(mesh, addr, one);
+                    continue;
+                }
+                guardQuality(mesh, addr, before, options.stepGuard, geom);
+                out.nAlone += mesh.points[p] == to;
+            }
+        }
+        left.clear();
+        for (std::size_t i = 0; i < pts.size(); ++i)
+            if (mesh.points[pts[i]] != target[i]) left.push_back(pts[i]);
+        out.tMoves += clock.seconds();
     }
     out.nGaveUp = static_cast<label>(left.size());
     out.nReached = static_cast<label>(pts.size()) - out.nGaveUp;
@@ -676,8 +719,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     info() << "    feature chains: " << res.nCurves << " curves (" << res.nConcaveCurves
            << " concave), " << fc.nodes.size() << " nodes; " << mc.nCapturedNodes << " nodes and "
            << res.nChains << " curves found on the mesh; " << res.nCornerPoints + res.nEdgePoints
-           << " points snapped (" << res.nSlid << " slides along the curves), " << res.nRejected
-           << " gave up";
+           << " points snapped (" << res.nSlid << " slides along the curves, " << oe.nAlone
+           << " moved alone at the end), " << res.nRejected << " gave up";
     if (res.nRejected > 0)
         info() << " (worst at (" << res.worstGaveUp.x() << ' ' << res.worstGaveUp.y() << ' '
                << res.worstGaveUp.z() << "), " << res.worstGaveUpRelative
