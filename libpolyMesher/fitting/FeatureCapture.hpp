@@ -13,7 +13,7 @@
 // corners their projections make the small faces hanging off the chain 65 to 70 degrees
 // non-orthogonal, and the bound below then undid the corners), and faces pushed beyond
 // the fitting's quality bound are blended back. Points held back retry with a wider neighbourhood,
-// then, if asked (nSinglePasses), one at a time with every other point still (often a neighbour's
+// then one at a time with every other point still (often a neighbour's
 // move in the same step held them); those that still cannot reach their place give up, counted and
 // logged (the worst one's place). The boundary points around the chains then go back onto their
 // regions. Captured points are marked fixed for the later smoothing. Concave edges are reachable
@@ -22,8 +22,7 @@
 // back folds those cells. Weak: the last cells next to the nodes where a concave edge meets convex
 // ones (the one boundary face of a region there wraps round the region's reflex corner, and
 // snapping it would invert its cell: the cell would have to be a slab, as a prism of a sheet
-// inserted along the boundary would be), a few next to box corners, and a sixth of the concave
-// edges' length.
+// inserted along the boundary would be), and a few next to box corners.
 #pragma once
 
 #include <vector>
@@ -50,10 +49,10 @@ struct FeatureCaptureOptions
     int nRelaxRings = 3;      // boundary rings around the chains spread out after each step
     int nRelaxIterations = 2; // of that boundary Laplacian per step
     int nRetries = 3;         // for held-back points, each with a wider neighbourhood moving
-    // Then passes over the points still held back, each moving alone. Off: two passes take the
-    // cut cube's samples off mesh edges from 54 to 29 of 819, but raise asmo's final maximum
-    // non-orthogonality 40.9 -> 43.1 degrees and its points off the surface 17 -> 22.
-    int nSinglePasses = 0;
+    // Then passes over the points still held back, each moving alone: two take the cut cube's
+    // samples off mesh edges from 54 to 29 of 819 (a third adds none); they also raise asmo's
+    // final maximum non-orthogonality 40.9 -> 43.1 degrees and its points off the surface 17 -> 22.
+    int nSinglePasses = 2;
     SafeMoveOptions safe;
     // After each step, faces worse than this (and than before the step) move back.
     // Non-orthogonality 5 degrees inside the fitting's last guard (65), so later stages
