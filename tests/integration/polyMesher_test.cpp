@@ -72,12 +72,13 @@ CheckMeshFigures openFoamCheckMesh(const fs::path& caseDir)
 }
 
 // Runs polyMesher on the case and asserts OpenFOAM's checkMesh says Mesh OK.
-void meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
+// Returns polyMesher's log.
+std::string meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
 {
     const CommandResult mesher =
         run((binDir / "polyMesher").string() + " -case " + caseDir.string() + extra);
-    ASSERT_EQ(mesher.status, 0) << mesher.output;
-    if (!haveOpenFoam()) return;
+    EXPECT_EQ(mesher.status, 0) << mesher.output;
+    if (mesher.status != 0 || !haveOpenFoam()) return mesher.output;
     const CheckMeshFigures judged = openFoamCheckMesh(caseDir);
     const CommandResult& check = judged.check;
     EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
@@ -92,6 +93,7 @@ void meshAndJudge(const fs::path& caseDir, const std::string& extra = "")
     EXPECT_LT(maxSkew, 4.0);
     EXPECT_GE(avgNonOrth, 0.0) << "no average non-orthogonality in the checkMesh log";
     EXPECT_LT(avgNonOrth, 9.0);
+    return mesher.output;
 }
 
 fs::path generatedTutorial(const std::string& tutorial)
@@ -263,7 +265,17 @@ TEST_P(SharedCase, MeshOK)
 {
     const fs::path from = sharedDir / "cases" / GetParam();
     if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
-    meshAndJudge(scratchCase(from, GetParam()));
+    const std::string log = meshAndJudge(scratchCase(from, GetParam()));
+    // Issue 6's fidelity bar: no boundary point farther from the surface than 5 % of its
+    // local size (asmo had 17 until the reprojection and the capture's single-point passes).
+    const std::smatch m = [&]
+    {
+        std::smatch found;
+        std::regex_search(log, found, std::regex("; (\\d+) points above 0.05"));
+        return found;
+    }();
+    ASSERT_FALSE(m.empty()) << "no fidelity line in the log\n" << log;
+    EXPECT_EQ(std::stoi(m[1]), 0) << log.substr(log.find("fidelity:"), 400);
 }
 
 // Every shared case but the saw (942 k cells, about a minute: run by hand, see the
