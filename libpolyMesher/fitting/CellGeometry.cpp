@@ -168,6 +168,19 @@ CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
         [&](std::size_t i) -> const Vector& { return fb.area[i]; });
 }
 
+CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
+                               const std::vector<Point>& points, label c, const label* slots,
+                               const Point* centres, const Vector* areas, bool withTets)
+{
+    const auto faces = addr.cellFaces[c];
+    auto centre = [&](std::size_t i) -> const Point& { return centres[slots[i]]; };
+    auto area = [&](std::size_t i) -> const Vector& { return areas[slots[i]]; };
+    if (withTets) return shapeFromFaces(mesh, faces, c, points, centre, area);
+    CellFigures s;
+    s.centre = centreFromFaces(mesh, faces, c, centre, area, s.volume);
+    return s;
+}
+
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points,
                                const std::vector<Point>& faceCentres,
@@ -317,6 +330,13 @@ double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points, labe
                     const Point& cf, const Vector& sf, const Point& ownerCentre,
                     const Point* neighbourCentre)
 {
+    return faceSkewnessAbove(mesh, points, f, cf, sf, ownerCentre, neighbourCentre, -GREAT);
+}
+
+double faceSkewnessAbove(const PolyMesh& mesh, const std::vector<Point>& points, label f,
+                         const Point& cf, const Vector& sf, const Point& ownerCentre,
+                         const Point* neighbourCentre, double floor)
+{
     const Vector cpf = cf - ownerCentre;
     Vector sv;
     double fd;
@@ -333,9 +353,11 @@ double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points, labe
         sv = cpf - d;
         fd = 0.4 * d.norm() + ROOTVSMALL;
     }
+    // fd only grows below, and a division by a larger number is not larger.
+    if (sv.norm() / fd <= floor) return floor;
     const Vector svHat = sv / (sv.norm() + VSMALL);
     for (label v : mesh.face(f)) fd = std::max(fd, std::abs(svHat.dot(points[v] - cf)));
-    return sv.norm() / fd;
+    return std::max(sv.norm() / fd, floor);
 }
 
 MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr)

@@ -128,6 +128,14 @@ CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
                              const std::vector<Point>& points, label c, const FittingGeometry& geom,
                              const std::vector<char>& faceState, char sameState);
 
+// Shape of cell c from the figures of its faces given by slot: the i-th face of
+// addr.cellFaces[c] has centre centres[slots[i]] and area areas[slots[i]]; the numbers of
+// cellShape. withTets false: centre and volume only (tetQuality, minTetVolume left 0), for
+// trial moves that need no more.
+CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
+                               const std::vector<Point>& points, label c, const label* slots,
+                               const Point* centres, const Vector* areas, bool withTets);
+
 // Shape of cell c from face centres and areas already computed for points.
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points,
@@ -143,6 +151,13 @@ void cellCentres(const PolyMesh& mesh, const MeshAddressing& addr, const std::ve
 double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points, label f,
                     const Point& cf, const Vector& sf, const Point& ownerCentre,
                     const Point* neighbourCentre);
+
+// max(faceSkewness(...), floor), with the same arithmetic; the loop over the face's points
+// is skipped when the skewness cannot pass floor (its denominator is at least the part from
+// the cell centres): the callers compare skewness against a bound only.
+double faceSkewnessAbove(const PolyMesh& mesh, const std::vector<Point>& points, label f,
+                         const Point& cf, const Vector& sf, const Point& ownerCentre,
+                         const Point* neighbourCentre, double floor);
 
 // The figures every fitting step logs.
 struct MeshStats

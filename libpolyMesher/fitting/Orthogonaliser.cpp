@@ -15,7 +15,10 @@ struct FaceFigures
     double skewness = 0.0;
 };
 
-FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label f)
+// The skewness is held only above skewFloor (faceSkewnessAbove): it is compared with the
+// bound alone.
+FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label f,
+                        double skewFloor)
 {
     FaceFigures ff;
     const Point& cf = geom.faceCentre(f);
@@ -26,11 +29,11 @@ FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label
         const Point& cn = geom.cells[mesh.neighbour[f]].centre;
         const Vector d = cn - co;
         ff.cosine = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
-        ff.skewness = faceSkewness(mesh, mesh.points, f, cf, sf, co, &cn);
+        ff.skewness = faceSkewnessAbove(mesh, mesh.points, f, cf, sf, co, &cn, skewFloor);
     }
     else
     {
-        ff.skewness = faceSkewness(mesh, mesh.points, f, cf, sf, co, nullptr);
+        ff.skewness = faceSkewnessAbove(mesh, mesh.points, f, cf, sf, co, nullptr, skewFloor);
     }
     return ff;
 }
@@ -42,6 +45,7 @@ FaceFigures faceFigures(const PolyMesh& mesh, const FittingGeometry& geom, label
 struct CellWorst
 {
     static constexpr std::size_t chunk = std::size_t(1) << 16;
+    double skewFloor = 0.0;
     std::vector<FaceFigures> chunkFig;
     std::vector<char> faceMark, cellIn;
     std::vector<label> faces;
@@ -52,8 +56,10 @@ struct CellWorst
     {
         const label nF = mesh.nFaces();
         const label nC = mesh.nCells();
-        // Every cell: every face, in order, with no list of them.
-        const bool all = static_cast<label>(cells.size()) == nC;
+        // Every cell, or most (the moves of a whole-mesh iteration): every face, in order,
+        // with no list of them (a serial pass over the cells' faces was slower than the
+        // figures of the faces of the few other cells).
+        const bool all = static_cast<label>(cells.size()) * 2 > nC;
         faceMark.resize(nF, 0);
         cellIn.resize(nC, 0);
         faces.clear();
@@ -83,8 +89,9 @@ struct CellWorst
             const std::size_t n = std::min(chunk, nFaces - i0);
             auto faceAt = [&](std::size_t i) { return all ? label(i) : faces[i]; };
             tbb::parallel_for(std::size_t(0), n,
-                              [&](std::size_t j)
-                              { chunkFig[j] = faceFigures(mesh, geom, faceAt(i0 + j)); });
+                              [&](std::size_t j) {
+                                  chunkFig[j] = faceFigures(mesh, geom, faceAt(i0 + j), skewFloor);
+                              });
             for (std::size_t j = 0; j < n; ++j)
             {
                 const label f = faceAt(i0 + j);
@@ -210,16 +217,24 @@ struct IdealPlanes
             }
             pointSlots.offsets.push_back(static_cast<label>(pointFaces.size()));
         }
-        faces = pointFaces;
-        std::sort(faces.begin(), faces.end());
-        faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+        // The faces, ascending, from a mark per face: no sorted copy of pointFaces.
+        {
+            std::vector<char> faceIn(m.nFaces(), 0);
+            for (label f : pointFaces) faceIn[f] = 1;
+            for (label f = 0; f < m.nFaces(); ++f)
+            {
+                if (faceIn[f]) faces.push_back(f);
+            }
+        }
         faces.shrink_to_fit();
         pointSlots.list.resize(pointFaces.size());
-        for (std::size_t i = 0; i < pointFaces.size(); ++i)
-        {
-            pointSlots.list[i] = static_cast<label>(
-                std::lower_bound(faces.begin(), faces.end(), pointFaces[i]) - faces.begin());
-        }
+        tbb::parallel_for(std::size_t(0), pointFaces.size(),
+                          [&](std::size_t i)
+                          {
+                              pointSlots.list[i] = static_cast<label>(
+                                  std::lower_bound(faces.begin(), faces.end(), pointFaces[i]) -
+                                  faces.begin());
+                          });
     }
 
     void update(const FittingGeometry& g, double weightOfBadFaces)
@@ -308,6 +323,9 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
 
     std::vector<double> worstCos(nC, 1.0), worstSkew(nC, 0.0);
     CellWorst cellWorst;
+    // A point's move is undone for its skewness only above the bound: below it (less a
+    // margin beyond the comparison's 1e-12) the figure does not change a verdict.
+    cellWorst.skewFloor = options.maxSkewness - 1e-11;
     {
         std::vector<label> all(nC);
         for (label c = 0; c < nC; ++c) all[c] = c;
@@ -361,6 +379,19 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                 cellMark[c] = 1;
                 cells.push_back(c);
             }
+        }
+        // Many (a whole-mesh iteration's movers): in order by a pass over the marks, cheaper
+        // than sorting them.
+        if (cells.size() * 16 > std::size_t(nC))
+        {
+            cells.clear();
+            for (label c = 0; c < nC; ++c)
+            {
+                if (!cellMark[c]) continue;
+                cellMark[c] = 0;
+                cells.push_back(c);
+            }
+            return;
         }
         for (label c : cells) cellMark[c] = 0;
         std::sort(cells.begin(), cells.end());

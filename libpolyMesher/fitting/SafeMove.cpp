@@ -1,6 +1,7 @@
 #include "fitting/SafeMove.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 #include <tbb/parallel_for.h>
 
@@ -15,6 +16,40 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vecto
 
 namespace
 {
+// geom.recordStart(moved[i], from[i]) for every i, in that order: which points a journal
+// lacks is found in parallel (a bit per point, in words of 64 so no two threads write one),
+// so the serial part is a pass over the bits and the points to record (a pass over every
+// moved point's journal entry was a serial share of the whole-mesh moves).
+void recordStarts(FittingGeometry& geom, const std::vector<label>& moved,
+                  const std::vector<Point>& from)
+{
+    const std::size_t n = moved.size();
+    std::vector<std::uint64_t> lacks((n + 63) / 64);
+    for (PointJournal* j : geom.journals)
+    {
+        tbb::parallel_for(std::size_t(0), lacks.size(),
+                          [&](std::size_t w)
+                          {
+                              std::uint64_t bits = 0;
+                              const std::size_t end = std::min(n, 64 * w + 64);
+                              for (std::size_t i = 64 * w; i < end; ++i)
+                              {
+                                  if (!j->recorded[moved[i]])
+                                      bits |= std::uint64_t(1) << (i - 64 * w);
+                              }
+                              lacks[w] = bits;
+                          });
+        for (std::size_t w = 0; w < lacks.size(); ++w)
+        {
+            for (std::uint64_t bits = lacks[w]; bits != 0; bits &= bits - 1)
+            {
+                const std::size_t i = 64 * w + __builtin_ctzll(bits);
+                j->record(moved[i], from[i]);
+            }
+        }
+    }
+}
+
 // The halving and reverting on the points in moved (ascending, each with a target
 // position different from its own): target(k) is the trial position of moved[k].
 // oldPos receives the positions before the move. inPlace: oldPos holds the targets on
@@ -95,26 +130,21 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
 
     // 1, halved maxHalvings times, then 0: exact in float, half the bytes of a double.
     std::vector<float> scale(moved.size(), 1.0f);
-    if (inPlace)
-    {
-        for (std::size_t i = 0; i < moved.size(); ++i)
-        {
-            const label p = moved[i];
-            geom.recordStart(p, mesh.points[p]);
-            std::swap(mesh.points[p], oldPos[i]);
-        }
-    }
-    else
-    {
-        oldPos.resize(moved.size());
-        for (std::size_t i = 0; i < moved.size(); ++i)
-        {
-            const label p = moved[i];
-            oldPos[i] = mesh.points[p];
-            geom.recordStart(p, oldPos[i]);
-            mesh.points[p] = target(i);
-        }
-    }
+    // The moves in parallel (each moved point once), then the journals in order.
+    if (!inPlace) oldPos.resize(moved.size());
+    tbb::parallel_for(std::size_t(0), moved.size(),
+                      [&](std::size_t i)
+                      {
+                          const label p = moved[i];
+                          if (inPlace)
+                              std::swap(mesh.points[p], oldPos[i]);
+                          else
+                          {
+                              oldPos[i] = mesh.points[p];
+                              mesh.points[p] = target(i);
+                          }
+                      });
+    recordStarts(geom, moved, oldPos);
     // Targets of the points halved so far (by targetSlot, per moved index).
     std::vector<label> targetSlot;
     std::vector<Point> halvedTarget;

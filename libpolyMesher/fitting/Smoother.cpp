@@ -11,50 +11,6 @@ namespace pm
 {
 namespace
 {
-// Worst cos(non-orthogonality) over the internal faces of each of cells (1 for a cell
-// without one); faces: the internal faces of those cells (ascending; empty: all internal
-// faces, with cells all the cells); cellIn: per cell, whether it is in cells (empty with
-// all the cells). The faces go in chunks (cosines in parallel, then each one taken into
-// its cells' worst), so no per-face array of the mesh's size is held; the minimum does
-// not depend on the order the faces come in.
-void cellWorstCosines(const PolyMesh& mesh, const FittingGeometry& geom,
-                      const std::vector<label>& cells, const std::vector<label>& faces,
-                      const std::vector<char>& cellIn, std::vector<double>& faceCos,
-                      std::vector<double>& worst)
-{
-    const label nI = mesh.nInternalFaces();
-    const bool all = faces.empty();
-    const std::size_t nFaces = all ? std::size_t(nI) : faces.size();
-    constexpr std::size_t chunk = std::size_t(1) << 16;
-    faceCos.resize(std::min(chunk, nFaces));
-    worst.resize(mesh.nCells());
-    for (label c : cells) worst[c] = 1.0;
-    auto take = [&](label c, double cosine)
-    {
-        if (all || cellIn[c]) worst[c] = std::min(worst[c], cosine);
-    };
-    for (std::size_t i0 = 0; i0 < nFaces; i0 += chunk)
-    {
-        const std::size_t n = std::min(chunk, nFaces - i0);
-        auto faceAt = [&](std::size_t i) { return all ? static_cast<label>(i) : faces[i]; };
-        tbb::parallel_for(std::size_t(0), n,
-                          [&](std::size_t j)
-                          {
-                              const label f = faceAt(i0 + j);
-                              const Vector& sf = geom.faceAreas[f];
-                              const Vector d = geom.cells[mesh.neighbour[f]].centre -
-                                               geom.cells[mesh.owner[f]].centre;
-                              faceCos[j] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
-                          });
-        for (std::size_t j = 0; j < n; ++j)
-        {
-            const label f = faceAt(i0 + j);
-            take(mesh.owner[f], faceCos[j]);
-            take(mesh.neighbour[f], faceCos[j]);
-        }
-    }
-}
-
 // The cells whose worst cosine can differ after the points in moved changed place: the
 // cells of those points (every face with a moved point is one of theirs) and the cells
 // across a face from them, in cells (marks cleared). False, with cells partial, when there
@@ -118,6 +74,17 @@ void recomputeWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr,
                           }
                           worst[c] = w;
                       });
+}
+
+// Worst cos(non-orthogonality) over the internal faces of each of cells: every cell from
+// its own faces, in parallel. Each internal face is computed by both its cells, but no
+// serial pass takes the faces' figures into their cells (with 2 threads that pass was the
+// smoother's largest serial share); the figures of recomputeWorstCosines.
+void cellWorstCosines(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+                      const std::vector<label>& cells, std::vector<double>& worst)
+{
+    worst.resize(mesh.nCells());
+    recomputeWorstCosines(mesh, addr, geom, {}, cells, worst);
 }
 
 double worstAroundPoint(const MeshAddressing& addr, const std::vector<double>& cellWorst, label p)
@@ -211,7 +178,6 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         bd.active = bandPoints(mesh, addr, boundarySeeds ? addr.boundaryPoints : options.bandSeeds,
                                options.nBandLayers);
         bd.activeCells.clear();
-        bd.activeFaces.clear();
         bd.cellIn.clear();
         {
             std::vector<char> cellIn(mesh.nCells(), 0);
@@ -226,29 +192,15 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         }
         if (static_cast<label>(bd.activeCells.size()) != mesh.nCells())
         {
-            std::vector<char> faceIn(mesh.nInternalFaces(), 0);
             bd.cellIn.assign(mesh.nCells(), 0);
-            for (label c : bd.activeCells)
-            {
-                bd.cellIn[c] = 1;
-                for (label f : addr.cellFaces[c])
-                {
-                    if (f < mesh.nInternalFaces()) faceIn[f] = 1;
-                }
-            }
-            for (label f = 0; f < mesh.nInternalFaces(); ++f)
-            {
-                if (faceIn[f]) bd.activeFaces.push_back(f);
-            }
+            for (label c : bd.activeCells) bd.cellIn[c] = 1;
         }
     }
     const std::vector<label>& active = bd.active;
     const std::vector<label>& activeCells = bd.activeCells;
-    const std::vector<label>& activeFaces = bd.activeFaces; // empty: every internal face
-    const std::vector<char>& cellIn = bd.cellIn;            // empty: all cells are in
+    const std::vector<char>& cellIn = bd.cellIn; // empty: all cells are in
     const std::size_t nActive = band ? active.size() : std::size_t(nP);
     auto activePoint = [&](std::size_t i) { return band ? active[i] : static_cast<label>(i); };
-    std::vector<double> faceCos;
     const double minMove3 = options.minMove * options.minMove * options.minMove;
     // Where point p would go from the current state (its own position if it stays).
     auto proposal = [&](label p) -> Point
@@ -295,7 +247,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     for (int it = 0; it < options.nIterations; ++it)
     {
         if (it == 0)
-            cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstBefore);
+            cellWorstCosines(mesh, addr, geom, activeCells, worstBefore);
         else
         {
             // The state now is the one worstAfter was taken from, less the moves undone.
@@ -303,8 +255,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
             if (cellsAround(mesh, addr, undoPoints, maxRefresh, cellMark, refreshCells))
                 recomputeWorstCosines(mesh, addr, geom, cellIn, refreshCells, worstBefore);
             else
-                cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos,
-                                 worstBefore);
+                cellWorstCosines(mesh, addr, geom, activeCells, worstBefore);
         }
         movers.clear();
         // One buffer, reserved for every active point (only the pages the movers fill
@@ -371,7 +322,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
             recomputeWorstCosines(mesh, addr, geom, cellIn, refreshCells, worstAfter);
         }
         else
-            cellWorstCosines(mesh, geom, activeCells, activeFaces, cellIn, faceCos, worstAfter);
+            cellWorstCosines(mesh, addr, geom, activeCells, worstAfter);
         undo.assign(movers.size(), 0);
         tbb::parallel_for(std::size_t(0), movers.size(),
                           [&](std::size_t k)

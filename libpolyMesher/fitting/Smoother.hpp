@@ -17,10 +17,9 @@
 
 namespace pm
 {
-// The points a band smoothing may move (ascending), the cells around them and those
-// cells' internal faces: they depend on the connectivity, the seeds and the layer count
-// only, so a caller that smooths the same band again keeps them here
-// (SmootherOptions::bandCache) instead of growing the band each call.
+// The points a band smoothing may move (ascending) and the cells around them: they depend on the
+// connectivity, the seeds and the layer count only, so a caller that smooths the same band again
+// keeps them here (SmootherOptions::bandCache) instead of growing the band each call.
 struct SmootherBand
 {
     bool built = false;
@@ -28,8 +27,7 @@ struct SmootherBand
     int nLayers = 0;
     std::vector<label> seeds;
     std::vector<label> active, activeCells;
-    std::vector<label> activeFaces; // empty: every internal face (activeCells all cells)
-    std::vector<char> cellIn;       // per cell, in activeCells (empty: all are)
+    std::vector<char> cellIn; // per cell, in activeCells (empty: all are)
 };
 
 struct SmootherOptions

@@ -68,9 +68,12 @@ struct Figures
 class Neighbourhood
 {
 public:
+    // skewFloor: the skewness is held only above it (faceSkewnessAbove), the bound a move
+    // is judged against.
     Neighbourhood(PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
-                  double softness, double edgeWeight)
-        : mesh_(mesh), addr_(addr), geom_(geom), softness_(softness), edgeWeight_(edgeWeight)
+                  double softness, double edgeWeight, double skewFloor)
+        : mesh_(mesh), addr_(addr), geom_(geom), softness_(softness), edgeWeight_(edgeWeight),
+          skewFloor_(skewFloor)
     {
     }
 
@@ -85,11 +88,31 @@ public:
         std::sort(faces_.begin(), faces_.end());
         faces_.erase(std::unique(faces_.begin(), faces_.end()), faces_.end());
         hasPoint_.resize(faces_.size());
-        for (std::size_t i = 0; i < faces_.size(); ++i)
-            hasPoint_[i] = faceHasPoint(mesh_, faces_[i], p);
-        shapes_.resize(cells_.size());
         centres_.resize(faces_.size());
         areas_.resize(faces_.size());
+        // The faces without p keep their figures while p moves: taken once from geom.
+        for (std::size_t i = 0; i < faces_.size(); ++i)
+        {
+            const label f = faces_[i];
+            hasPoint_[i] = faceHasPoint(mesh_, f, p);
+            if (hasPoint_[i]) continue;
+            centres_[i] = geom_.faceCentre(f);
+            areas_[i] = geom_.faceAreas[f];
+        }
+        // Per cell, its faces' slots in faces_; per face, its cells' slots in cells_.
+        cellSlots_.clear();
+        for (label c : cells_)
+            for (label f : addr_.cellFaces[c]) cellSlots_.push_back(slotOf(faces_, f));
+        ownerSlot_.resize(faces_.size());
+        neighbourSlot_.resize(faces_.size());
+        const label nI = mesh_.nInternalFaces();
+        for (std::size_t i = 0; i < faces_.size(); ++i)
+        {
+            const label f = faces_[i];
+            ownerSlot_[i] = slotOf(cells_, mesh_.owner[f]);
+            neighbourSlot_[i] = f < nI ? slotOf(cells_, mesh_.neighbour[f]) : noLabel;
+        }
+        shapes_.resize(cells_.size());
         // The boundary edges whose figure p moves: every edge of its boundary faces (their
         // centres move), with the boundary faces on either side.
         edges_.clear();
@@ -122,14 +145,27 @@ public:
 
     double size() const { return size_; }
 
-    // Figures with p at x (mesh.points is restored on return).
-    void evaluate(const Point& x, Figures& out, bool withSkewness)
+    // Figures with p at x (mesh.points is restored on return). withSkewness false (a probe
+    // for the gradient): no skewness nor tet quality; withSoftMax false: no soft maximum.
+    void evaluate(const Point& x, Figures& out, bool withSkewness, bool withSoftMax = true)
     {
         Point& at = mesh_.points[p_];
         const Point saved = at;
         at = x;
-        for (std::size_t i = 0; i < cells_.size(); ++i)
-            shapes_[i] = cellShape(mesh_, addr_, mesh_.points, cells_[i]);
+        // The faces with p, then the cells from them: the numbers of cellShape, each face
+        // computed once.
+        for (std::size_t i = 0; i < faces_.size(); ++i)
+        {
+            if (hasPoint_[i])
+                faceCentreAndArea(mesh_.points, mesh_.face(faces_[i]), centres_[i], areas_[i]);
+        }
+        for (std::size_t i = 0, k = 0; i < cells_.size(); ++i)
+        {
+            shapes_[i] =
+                cellShapeFromSlots(mesh_, addr_, mesh_.points, cells_[i], cellSlots_.data() + k,
+                                   centres_.data(), areas_.data(), withSkewness);
+            k += addr_.cellFaces[cells_[i]].size();
+        }
         out.worstCos = 1.0;
         out.skewness.resize(faces_.size());
         out.tetQuality.resize(cells_.size());
@@ -141,33 +177,27 @@ public:
         for (std::size_t i = 0; i < faces_.size(); ++i)
         {
             const label f = faces_[i];
-            Point cf;
-            Vector sf;
-            if (hasPoint_[i])
-                faceCentreAndArea(mesh_.points, mesh_.face(f), cf, sf);
-            else
-            {
-                cf = geom_.faceCentre(f);
-                sf = geom_.faceAreas[f];
-            }
-            const Point& co = centre(mesh_.owner[f]);
+            const Point& cf = centres_[i];
+            const Vector& sf = areas_[i];
+            const Point& co = centreAt(ownerSlot_[i], mesh_.owner[f]);
             if (f < nI)
             {
-                const Point& cn = centre(mesh_.neighbour[f]);
+                const Point& cn = centreAt(neighbourSlot_[i], mesh_.neighbour[f]);
                 const double cosine = faceCosine(sf, co, cn);
                 out.worstCos = std::min(out.worstCos, cosine);
                 out.sumOneMinusCos += 1.0 - cosine;
-                angles_.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / pi);
-                out.skewness[i] =
-                    withSkewness ? faceSkewness(mesh_, mesh_.points, f, cf, sf, co, &cn) : 0.0;
+                if (withSoftMax)
+                    angles_.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / pi);
+                out.skewness[i] = withSkewness ? faceSkewnessAbove(mesh_, mesh_.points, f, cf, sf,
+                                                                   co, &cn, skewFloor_)
+                                               : 0.0;
             }
             else
             {
-                out.skewness[i] =
-                    withSkewness ? faceSkewness(mesh_, mesh_.points, f, cf, sf, co, nullptr) : 0.0;
+                out.skewness[i] = withSkewness ? faceSkewnessAbove(mesh_, mesh_.points, f, cf, sf,
+                                                                   co, nullptr, skewFloor_)
+                                               : 0.0;
             }
-            centres_[i] = cf;
-            areas_[i] = sf;
         }
         // A boundary edge stands for the side faces of the prism layers to come: the line
         // joining its two faces' centres against its normal in the surface.
@@ -192,6 +222,11 @@ public:
             out.sumOneMinusCos += edgeWeight_ * (1.0 - cosine);
         }
         at = saved;
+        if (!withSoftMax)
+        {
+            out.softMax = 0.0;
+            return;
+        }
         double worst = 0.0;
         for (double a : angles_) worst = std::max(worst, a);
         double sum = 0.0;
@@ -219,11 +254,15 @@ private:
         sf = geom_.faceAreas[f];
     }
 
-    const Point& centre(label c) const
+    template <class List> static label slotOf(const List& sorted, label x)
     {
-        const auto it = std::lower_bound(cells_.begin(), cells_.end(), c);
-        if (it != cells_.end() && *it == c) return shapes_[it - cells_.begin()].centre;
-        return geom_.cells[c].centre;
+        const auto it = std::lower_bound(sorted.begin(), sorted.end(), x);
+        return it != sorted.end() && *it == x ? static_cast<label>(it - sorted.begin()) : noLabel;
+    }
+
+    const Point& centreAt(label slot, label c) const
+    {
+        return slot != noLabel ? shapes_[slot].centre : geom_.cells[c].centre;
     }
 
     PolyMesh& mesh_;
@@ -231,9 +270,11 @@ private:
     const FittingGeometry& geom_;
     double softness_;
     double edgeWeight_;
+    double skewFloor_;
     label p_ = noLabel;
     double size_ = 0.0;
     std::vector<label> cells_, faces_;
+    std::vector<label> cellSlots_, ownerSlot_, neighbourSlot_;
     std::vector<char> hasPoint_;
     std::vector<CellFigures> shapes_;
     std::vector<double> angles_;
@@ -277,15 +318,14 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
         }
         std::sort(points.begin(), points.end());
         points.erase(std::unique(points.begin(), points.end()), points.end());
-        std::vector<label> kept;
-        patchOf.clear();
-        for (label p : points)
+        // Each point's verdict in parallel (the nearest-surface queries), kept in order.
+        constexpr label skip = -2; // noLabel (-1) stands for an interior point
+        auto verdict = [&](label p) -> label
         {
-            if (!fixed.empty() && fixed[p]) continue;
-            label patch = noLabel;
+            if (!fixed.empty() && fixed[p]) return skip;
             if (addr.isBoundaryPoint[p])
             {
-                if (!slide) continue;
+                if (!slide) return skip;
                 const NearestHit hit = surface->nearest(mesh.points[p]);
                 double len = 0.0;
                 label n = 0;
@@ -294,9 +334,9 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                     len += (mesh.points[q] - mesh.points[p]).norm();
                     ++n;
                 }
-                if (!hit.hit() || n == 0) continue;
+                if (!hit.hit() || n == 0) return skip;
                 const double tol = 1e-6 * len / n;
-                if (hit.distanceSqr > tol * tol) continue;
+                if (hit.distanceSqr > tol * tol) return skip;
                 // Nor next to a point off the surface: a move would change the local size
                 // its distance is measured against (asmo: one more point above the fidelity
                 // tolerance without this).
@@ -304,7 +344,7 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                 for (label q : addr.boundaryPointPoints[p])
                     nextToOff =
                         nextToOff || surface->nearest(mesh.points[q]).distanceSqr > tol * tol;
-                if (nextToOff) continue;
+                if (nextToOff) return skip;
                 Vector mean = Vector::Zero();
                 for (label f : addr.pointBoundaryFaces[p])
                     mean += geom.faceAreas[f] / (geom.faceAreas[f].norm() + VSMALL);
@@ -313,11 +353,21 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                 for (label f : addr.pointBoundaryFaces[p])
                     smooth = smooth &&
                              geom.faceAreas[f].dot(mean) >= featureCos * geom.faceAreas[f].norm();
-                if (!smooth) continue;
-                patch = hit.patch;
+                if (!smooth) return skip;
+                return hit.patch;
             }
-            kept.push_back(p);
-            patchOf.push_back(patch);
+            return noLabel;
+        };
+        std::vector<label> patchAt(points.size());
+        tbb::parallel_for(std::size_t(0), points.size(),
+                          [&](std::size_t i) { patchAt[i] = verdict(points[i]); });
+        std::vector<label> kept;
+        patchOf.clear();
+        for (std::size_t i = 0; i < points.size(); ++i)
+        {
+            if (patchAt[i] == skip) continue;
+            kept.push_back(points[i]);
+            patchOf.push_back(patchAt[i]);
         }
         return kept;
     };
@@ -331,13 +381,112 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<label> points = freePoints(badCells);
     res.nPoints = static_cast<label>(points.size());
 
-    Neighbourhood nb(mesh, addr, geom, options.softness, slide ? options.boundaryEdgeWeight : 0.0);
-    Figures now, trial, probe;
+    // The neighbourhood of the point that moves and its figures.
+    struct Worker
+    {
+        Neighbourhood nb;
+        Figures now, trial, probe;
+    };
+    const double edgeWeight = slide ? options.boundaryEdgeWeight : 0.0;
+    Worker worker{
+        Neighbourhood(mesh, addr, geom, options.softness, edgeWeight, options.maxSkewness),
+        {},
+        {},
+        {}};
     std::vector<char> movedHere(points.size(), 0);
-    // Gauss-Seidel descent over points: lowerMax moves down the soft maximum and keeps a move
-    // that lowers the worst face; otherwise down the sum of 1 - cos (the average), keeping a
-    // move that raises the sum of cosines without the worst face passing
-    // max(its angle, allowedWorstAngle).
+
+    // Gauss-Seidel descent over points in ascending order: lowerMax moves down the soft
+    // maximum and keeps a move that lowers the worst face; otherwise down the sum of
+    // 1 - cos (the average), keeping a move that raises the sum of cosines without the
+    // worst face passing max(its angle, allowedWorstAngle). run takes point pts[ip] through
+    // its steps with the figures of its own neighbourhood only (no other figure changes
+    // while it moves; the mesh keeps its position until it is done) and returns the
+    // accepted moves; its last place in to.
+    auto run = [&](Worker& w, const std::vector<label>& pts, std::size_t ip, bool lowerMax,
+                   Point& to) -> label
+    {
+        Neighbourhood& nb = w.nb;
+        Figures& now = w.now;
+        Figures& trial = w.trial;
+        Figures& probe = w.probe;
+        const label p = pts[ip];
+        to = mesh.points[p];
+        nb.set(p);
+        nb.evaluate(to, now, true, lowerMax);
+        if (lowerMax && now.worstCos >= thresholdCos) return 0;
+        const double h = nb.size();
+        const double eps = 1e-4 * h;
+        double stepLength = options.initialStep * h;
+        Vector normal = Vector::Zero();
+        if (addr.isBoundaryPoint[p])
+        {
+            for (label f : addr.pointBoundaryFaces[p]) normal += geom.faceAreas[f];
+            const double mag = normal.norm();
+            if (mag < VSMALL) return 0;
+            normal /= mag;
+        }
+        auto objective = [&](const Figures& fig)
+        { return lowerMax ? fig.softMax : fig.sumOneMinusCos; };
+        label nAccepted = 0;
+        for (int step = 0; step < options.nSteps; ++step)
+        {
+            const Point x0 = to;
+            Vector grad;
+            for (int d = 0; d < 3; ++d)
+            {
+                Point x = x0;
+                x[d] += eps;
+                nb.evaluate(x, probe, false, lowerMax);
+                grad[d] = (objective(probe) - objective(now)) / eps;
+            }
+            if (addr.isBoundaryPoint[p]) grad -= grad.dot(normal) * normal;
+            const double gMag = grad.norm();
+            if (!(gMag > VSMALL)) break;
+            const Vector dir = -grad / gMag;
+            bool accepted = false;
+            for (int halving = 0; halving < 5 && !accepted; ++halving, stepLength *= 0.5)
+            {
+                Point x = x0 + stepLength * dir;
+                if (addr.isBoundaryPoint[p])
+                {
+                    const NearestHit hit = surface->nearest(x);
+                    if (!hit.hit() || hit.patch != patchOf[ip]) continue;
+                    x = hit.point;
+                }
+                nb.evaluate(x, trial, true, lowerMax);
+                if (lowerMax)
+                {
+                    if (!(trial.worstCos > now.worstCos + 1e-9)) continue;
+                    // The faces around may pay for the worst's gain, within a budget.
+                    if (trial.sumOneMinusCos >
+                        now.sumOneMinusCos + options.sumBudget * (trial.worstCos - now.worstCos))
+                        continue;
+                }
+                else
+                {
+                    if (!(trial.sumOneMinusCos < now.sumOneMinusCos - 1e-12)) continue;
+                    if (trial.worstCos < std::min(now.worstCos, allowedCos)) continue;
+                }
+                // The layers' side faces: no edge past max(its angle, allowed).
+                if (trial.worstEdgeCos < std::min(now.worstEdgeCos, allowedEdgeCos)) continue;
+                bool ok = true;
+                for (std::size_t i = 0; ok && i < trial.skewness.size(); ++i)
+                    ok =
+                        trial.skewness[i] <= std::max(options.maxSkewness, now.skewness[i]) + 1e-12;
+                for (std::size_t i = 0; ok && i < trial.tetQuality.size(); ++i)
+                    ok = trial.tetQuality[i] >= std::min(options.minTetQuality, now.tetQuality[i]);
+                if (!ok) continue;
+                to = x;
+                std::swap(now, trial);
+                accepted = true;
+                ++nAccepted;
+            }
+            if (!accepted) break;
+            stepLength *= 4.0; // undo the last halving, and try a longer step next
+            if (lowerMax && now.worstCos >= thresholdCos) break;
+        }
+        return nAccepted;
+    };
     auto descend =
         [&](const std::vector<label>& pts, bool lowerMax, int nSweeps, std::vector<char>* moved)
     {
@@ -347,88 +496,17 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
             label nMovedSweep = 0;
             for (std::size_t ip = 0; ip < pts.size(); ++ip)
             {
+                Point to;
+                const label n = run(worker, pts, ip, lowerMax, to);
+                if (n == 0) continue;
                 const label p = pts[ip];
-                nb.set(p);
-                nb.evaluate(mesh.points[p], now, true);
-                if (lowerMax && now.worstCos >= thresholdCos) continue;
-                const double h = nb.size();
-                const double eps = 1e-4 * h;
-                double stepLength = options.initialStep * h;
-                Vector normal = Vector::Zero();
-                if (addr.isBoundaryPoint[p])
-                {
-                    for (label f : addr.pointBoundaryFaces[p]) normal += geom.faceAreas[f];
-                    const double mag = normal.norm();
-                    if (mag < VSMALL) continue;
-                    normal /= mag;
-                }
-                auto objective = [&](const Figures& fig)
-                { return lowerMax ? fig.softMax : fig.sumOneMinusCos; };
-                for (int step = 0; step < options.nSteps; ++step)
-                {
-                    const Point x0 = mesh.points[p];
-                    Vector grad;
-                    for (int d = 0; d < 3; ++d)
-                    {
-                        Point x = x0;
-                        x[d] += eps;
-                        nb.evaluate(x, probe, false);
-                        grad[d] = (objective(probe) - objective(now)) / eps;
-                    }
-                    if (addr.isBoundaryPoint[p]) grad -= grad.dot(normal) * normal;
-                    const double gMag = grad.norm();
-                    if (!(gMag > VSMALL)) break;
-                    const Vector dir = -grad / gMag;
-                    bool accepted = false;
-                    for (int halving = 0; halving < 5 && !accepted; ++halving, stepLength *= 0.5)
-                    {
-                        Point x = x0 + stepLength * dir;
-                        if (addr.isBoundaryPoint[p])
-                        {
-                            const NearestHit hit = surface->nearest(x);
-                            if (!hit.hit() || hit.patch != patchOf[ip]) continue;
-                            x = hit.point;
-                        }
-                        nb.evaluate(x, trial, true);
-                        if (lowerMax)
-                        {
-                            if (!(trial.worstCos > now.worstCos + 1e-9)) continue;
-                            // The faces around may pay for the worst's gain, within a budget.
-                            if (trial.sumOneMinusCos >
-                                now.sumOneMinusCos +
-                                    options.sumBudget * (trial.worstCos - now.worstCos))
-                                continue;
-                        }
-                        else
-                        {
-                            if (!(trial.sumOneMinusCos < now.sumOneMinusCos - 1e-12)) continue;
-                            if (trial.worstCos < std::min(now.worstCos, allowedCos)) continue;
-                        }
-                        // The layers' side faces: no edge past max(its angle, allowed).
-                        if (trial.worstEdgeCos < std::min(now.worstEdgeCos, allowedEdgeCos))
-                            continue;
-                        bool ok = true;
-                        for (std::size_t i = 0; ok && i < trial.skewness.size(); ++i)
-                            ok = trial.skewness[i] <=
-                                 std::max(options.maxSkewness, now.skewness[i]) + 1e-12;
-                        for (std::size_t i = 0; ok && i < trial.tetQuality.size(); ++i)
-                            ok = trial.tetQuality[i] >=
-                                 std::min(options.minTetQuality, now.tetQuality[i]);
-                        if (!ok) continue;
-                        geom.recordStart(p, x0);
-                        mesh.points[p] = x;
-                        const label movedPoint[1] = {p};
-                        geom.update(mesh, addr, movedPoint);
-                        std::swap(now, trial);
-                        accepted = true;
-                        ++nAccepted;
-                        ++nMovedSweep;
-                        if (moved) (*moved)[ip] = 1;
-                    }
-                    if (!accepted) break;
-                    stepLength *= 4.0; // undo the last halving, and try a longer step next
-                    if (lowerMax && now.worstCos >= thresholdCos) break;
-                }
+                nAccepted += n;
+                nMovedSweep += n;
+                if (moved) (*moved)[ip] = 1;
+                geom.recordStart(p, mesh.points[p]);
+                mesh.points[p] = to;
+                const label movedPoint[1] = {p};
+                geom.update(mesh, addr, movedPoint);
             }
             if (nMovedSweep == 0) break;
         }
