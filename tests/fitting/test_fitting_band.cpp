@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <iomanip>
+
 #include <tbb/global_control.h>
 
 #include "TestMeshes.hpp"
@@ -238,9 +240,14 @@ TEST(FittingBand, FitOnABandMovesOnlyTheBand)
     }
     EXPECT_GT(nMoved, 0);
     // As close to the surface as the fit of the whole mesh (this block does not reach the
-    // sharp box everywhere either way).
+    // sharp box everywhere either way). The band numbers its points and cells its own way, so
+    // its sweeps and sums go in another order: the same farthest point came out 2e-8 of its
+    // size apart (0.51398224 against 0.51398223), so the two are compared to 1e-6, not to the
+    // bit.
     EXPECT_LE(r.distance.maxRelativeDistance,
-              std::max(rn.distance.maxRelativeDistance, fidelityTolerance) + 1e-9);
+              std::max(rn.distance.maxRelativeDistance, fidelityTolerance) + 1e-6)
+        << std::setprecision(17) << r.distance.maxRelativeDistance << " "
+        << rn.distance.maxRelativeDistance;
     EXPECT_LE(r.distance.nAboveTolerance, rn.distance.nAboveTolerance);
 
     const MeshAddressing addr(m);
