@@ -298,8 +298,7 @@ def run_snappy_parallel(work, procs):
           f"numberOfSubdomains {procs};\nmethod simple;\n"
           f"simpleCoeffs {{ n ({procs} 1 1); delta 0.001; }}\n")
     env_root = dict(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    os.environ.update(env_root)
-    ENV.update(env_root)
+    ENV.update(env_root)  # every command runs with ENV
     t0, k0, _ = run_timed(["blockMesh", "-case", d], d, os.path.join(d, "log.blockMesh.parallel"))
     t1, k1, _ = run_timed(["decomposePar", "-force", "-case", d], d,
                           os.path.join(d, "log.decomposePar"))

@@ -49,6 +49,14 @@ struct PointJournal
         points.push_back(p);
         start.push_back(x);
     }
+    // Empty again, for the next set of moves, in the time of what was recorded (not of
+    // every point).
+    void clear()
+    {
+        for (label p : points) recorded[p] = 0;
+        points.clear();
+        start.clear();
+    }
     // Every recorded point back at its start position.
     void restore(std::vector<Point>& positions) const
     {

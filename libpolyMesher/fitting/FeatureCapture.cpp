@@ -398,9 +398,7 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
                 const Point from = mesh.points[p];
                 const Point& to = targetOf(p);
                 if (from == to) continue;
-                for (label q : before.points) before.recorded[q] = 0;
-                before.points.clear();
-                before.start.clear();
+                before.clear();
                 const JournalScope recording(geom, before);
                 one[0] = p;
                 trial[0] = to;

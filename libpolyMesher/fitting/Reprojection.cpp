@@ -14,6 +14,7 @@ ReprojectionResult reprojectOffSurfacePoints(PolyMesh& mesh, const MeshAddressin
     std::vector<label> points;
     std::vector<Point> trial;
     std::vector<char> held;
+    PointJournal roundStart(mesh.nPoints()); // one for every round, cleared between them
     for (int round = 0; round < options.nRounds; ++round)
     {
         const ProjectionResult d = measureBoundaryDistance(mesh, addr, surface);
@@ -37,7 +38,7 @@ ReprojectionResult reprojectOffSurfacePoints(PolyMesh& mesh, const MeshAddressin
         if (points.empty()) break;
         ++res.nRounds;
         // The round's own reference for its guard: where the points it moves were.
-        PointJournal roundStart(mesh.nPoints());
+        roundStart.clear();
         geom.journals.push_back(&roundStart);
         const SafeMoveResult sm = moveSafely(mesh, addr, points, trial, options.safe, geom);
         res.nFull += sm.nFull;
