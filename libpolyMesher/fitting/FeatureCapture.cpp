@@ -19,6 +19,7 @@
 #include "fitting/QualityGuard.hpp"
 #include "fitting/Smoother.hpp"
 #include "surface/FeatureEdges.hpp"
+#include "surface/SurfaceIntersections.hpp"
 
 namespace pm
 {
@@ -433,6 +434,87 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     }
     return out;
 }
+
+// Which crossing curves are concave seen from the mesh. Only the mesh knows which halves of
+// two crossing triangles are its boundary (the visible ones) and which way their normals
+// point: each boundary face whose nearest surface triangle crosses another tells how that
+// triangle's normal points (out of the mesh or into it), and on which side of the other
+// triangle's plane its visible half lies. With normals out of the mesh, a crossing is concave
+// where each visible half lies in front of the other's plane (the surface features' rule), so
+// a face votes concave when it lies in front of its partner triangle's plane, oriented by
+// the faces nearest to that triangle. nI: first boundary face; faceTriangle by boundary face.
+std::vector<char> crossingConcavity(const PolyMesh& mesh, const TriSurface& s,
+                                    const std::vector<IntersectionCurve>& crossings,
+                                    const std::vector<label>& faceTriangle)
+{
+    const label nI = mesh.nInternalFaces();
+    const label nBF = static_cast<label>(faceTriangle.size());
+    // (triangle, curve, segment) for both triangles of every crossing segment.
+    std::vector<std::tuple<label, label, label>> sides;
+    for (std::size_t c = 0; c < crossings.size(); ++c)
+        for (std::size_t g = 0; g < crossings[c].segmentTriangles.size(); ++g)
+            for (label t : crossings[c].segmentTriangles[g])
+                sides.emplace_back(t, static_cast<label>(c), static_cast<label>(g));
+    std::sort(sides.begin(), sides.end());
+    std::vector<label> tris;
+    for (const auto& e : sides)
+        if (tris.empty() || tris.back() != std::get<0>(e)) tris.push_back(std::get<0>(e));
+    auto slotOf = [&](label t) -> label
+    {
+        const auto it = std::lower_bound(tris.begin(), tris.end(), t);
+        return it != tris.end() && *it == t ? static_cast<label>(it - tris.begin()) : noLabel;
+    };
+    auto normal = [&](label t)
+    {
+        const auto& tr = s.triangles[t];
+        return Vector((s.points[tr[1]] - s.points[tr[0]]).cross(s.points[tr[2]] - s.points[tr[0]]));
+    };
+    std::vector<double> outward(tris.size(), 0.0); // > 0: the normal points out of the mesh
+    std::vector<std::pair<label, Point>> near;     // (boundary face, centre)
+    for (label b = 0; b < nBF; ++b)
+    {
+        const label k = faceTriangle[b] == noLabel ? noLabel : slotOf(faceTriangle[b]);
+        if (k == noLabel) continue;
+        Point cf;
+        Vector sa;
+        faceCentreAndArea(mesh.points, mesh.face(nI + b), cf, sa);
+        const double o = sa.dot(normal(faceTriangle[b]));
+        outward[k] += o > 0 ? 1.0 : (o < 0 ? -1.0 : 0.0);
+        near.emplace_back(b, cf);
+    }
+    std::vector<double> vote(crossings.size(), 0.0);
+    for (const auto& [b, cf] : near)
+    {
+        const label t = faceTriangle[b];
+        // The segment of t nearest the face: its partner triangle's plane is the other side.
+        auto range = std::equal_range(
+            sides.begin(), sides.end(), std::make_tuple(t, label(0), label(0)),
+            [](const auto& x, const auto& y) { return std::get<0>(x) < std::get<0>(y); });
+        double best = GREAT;
+        label bestCurve = noLabel, partner = noLabel;
+        Point onCurve = cf;
+        for (auto it = range.first; it != range.second; ++it)
+        {
+            const auto [tt, c, g] = *it;
+            const IntersectionCurve& x = crossings[c];
+            const Point q = closestPointOnSegment(cf, x.points[g], x.points[g + 1]);
+            const double d = (q - cf).squaredNorm();
+            if (d >= best) continue;
+            best = d;
+            bestCurve = c;
+            onCurve = q;
+            const auto& st = x.segmentTriangles[g];
+            partner = st[0] == tt ? st[1] : st[0];
+        }
+        const label k = partner == noLabel ? noLabel : slotOf(partner);
+        if (k == noLabel || outward[k] == 0.0) continue;
+        const double side = (cf - onCurve).dot(normal(partner)) * outward[k];
+        vote[bestCurve] += side > 0 ? 1.0 : (side < 0 ? -1.0 : 0.0);
+    }
+    std::vector<char> concave(crossings.size(), 0);
+    for (std::size_t c = 0; c < crossings.size(); ++c) concave[c] = vote[c] > 0;
+    return concave;
+}
 } // namespace
 
 FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
@@ -445,12 +527,14 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     res.nFeatureEdges = static_cast<label>(sf.edges.size());
     res.nCorners = static_cast<label>(sf.corners.size());
     res.nRegions = sf.nRegions;
-    if (sf.edges.empty()) return res;
+    SurfaceIntersections crossings;
+    if (options.followCrossings) crossings = surfaceIntersections(s);
+    res.nCrossingCurves = static_cast<label>(crossings.curves.size());
+    if (sf.edges.empty() && crossings.curves.empty()) return res;
 
-    // The curves, and the chains of mesh edges that will follow them.
-    const FeatureCurves fc = featureCurves(s, sf.chains);
-    res.nCurves = static_cast<label>(fc.curves.size());
-    res.nConcaveCurves = fc.nConcave;
+    // The curves, and the chains of mesh edges that will follow them: the feature curves,
+    // then the crossing curves (appended once the mesh has told which are concave).
+    FeatureCurves fc = featureCurves(s, sf.chains);
     // The chains look for points by the cell size (the cube root of the volume of the
     // cells around a point): boundary edges of the dual are much shorter than its cells,
     // and a rounded corner can be a couple of cells from the surface corner.
@@ -480,6 +564,20 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                           faceRegion[b] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
                           faceTriangle[b] = hit.triangle;
                       });
+    std::size_t firstCrossingCurve = fc.curves.size();
+    if (!crossings.curves.empty())
+    {
+        const std::size_t firstCrossingNode = fc.nodes.size();
+        appendCrossingCurves(fc, crossings.curves,
+                             crossingConcavity(mesh, s, crossings.curves, faceTriangle));
+        // The feature curves that pierce another part end at the crossing there.
+        firstCrossingCurve =
+            cutCurvesAtNodes(fc, firstCrossingCurve, firstCrossingNode, 1e-8 * s.bounds().mag());
+        fc.nConcave = 0;
+        for (const FeatureCurve& c : fc.curves) fc.nConcave += c.concave;
+    }
+    res.nCurves = static_cast<label>(fc.curves.size());
+    res.nConcaveCurves = fc.nConcave;
     std::vector<unsigned char> pointRegions(mesh.nPoints(), 0);
     tbb::parallel_for(std::size_t(0), addr.boundaryPoints.size(),
                       [&](std::size_t i)
@@ -496,6 +594,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                       });
     const MeshFeatureChains mc = findMeshChains(mesh, addr, fc, cellSize, pointRegions, co);
     res.nChains = mc.nCapturedCurves;
+    for (std::size_t c = firstCrossingCurve; c < fc.curves.size(); ++c)
+        res.nCrossingChains += !mc.chains[c].empty();
 
     // Targets: the node points onto their nodes, the chain points onto their curves in
     // order along them.
@@ -727,6 +827,11 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
            << " points around them off their surface region put back on it";
     if (mc.nShortCurves > 0)
         info() << "; " << mc.nShortCurves << " curves shorter than the cell size not followed";
+    if (res.nCrossingCurves > 0)
+        info() << "; of the curves, " << fc.curves.size() - firstCrossingCurve << " pieces of "
+               << res.nCrossingCurves << " curves where the surface crosses itself ("
+               << crossings.nSegments << " crossing triangle pairs), " << res.nCrossingChains
+               << " of them found on the mesh";
     info() << '\n';
     info() << "    feature capture: time in moves " << std::fixed << std::setprecision(2)
            << oe.tMoves + ob.tMoves << " s, boundary relaxation " << oe.tRelax + ob.tRelax

@@ -60,6 +60,10 @@ struct FeatureCaptureOptions
     // but the final maximum on the other shared cases rises by up to 7 degrees, over 60
     // on the elbow); skewness at its bound (3: tighter leaves box corners uncaptured).
     QualityGuardOptions stepGuard{60.0, 3.0, 200};
+    // Also follow the curves where the surface crosses itself (overlapping parts, a body
+    // through the far-field box): the mesh boundary has a crease there that no surface
+    // edge marks (surface/SurfaceIntersections).
+    bool followCrossings = true;
 };
 
 struct FeatureCaptureResult
@@ -73,6 +77,8 @@ struct FeatureCaptureResult
     label nCurves = 0;                 // feature curves between nodes
     label nConcaveCurves = 0;          // of them concave seen from the mesh
     label nChains = 0;                 // curves followed by a chain of mesh edges
+    label nCrossingCurves = 0;         // curves where the surface crosses itself
+    label nCrossingChains = 0;         // their pieces followed by a chain of mesh edges
     label nSlid = 0;                   // chain point moves along their curves (quality)
     label nReprojected = 0;            // boundary points around the chains put back on their region
     Point worstGaveUp = Point::Zero(); // the point farthest from its place among those

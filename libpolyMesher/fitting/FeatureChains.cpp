@@ -1,6 +1,7 @@
 #include "fitting/FeatureChains.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -41,6 +42,26 @@ Point FeatureCurve::at(double s) const
     const double t = l > VSMALL ? (s - arcLength[i]) / l : 0.0;
     return points[i] + t * (points[i + 1] - points[i]);
 }
+
+namespace
+{
+// The indices at which a closed polyline of n + 1 points (the last repeats the first) is
+// cut into three pieces of about equal length: 0 and n at the ends, two strictly between.
+std::array<std::size_t, 4> loopCuts(const std::vector<double>& arc)
+{
+    const std::size_t n = arc.size() - 1;
+    std::array<std::size_t, 4> cut{0, 0, 0, n};
+    for (int k = 1; k <= 2; ++k)
+    {
+        const double want = arc.back() * k / 3.0;
+        std::size_t best = cut[k - 1] + 1;
+        for (std::size_t i = best; i + (3 - k) <= n; ++i)
+            if (std::abs(arc[i] - want) < std::abs(arc[best] - want)) best = i;
+        cut[k] = best;
+    }
+    return cut;
+}
+} // namespace
 
 FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains)
 {
@@ -114,20 +135,169 @@ FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<l
         std::vector<double> arc{0.0};
         for (std::size_t i = 1; i < sp.size(); ++i)
             arc.push_back(arc.back() + (s.points[sp[i]] - s.points[sp[i - 1]]).norm());
-        const std::size_t n = sp.size() - 1;
-        if (n < 3) continue;
-        std::size_t cut[4] = {0, 0, 0, n};
-        for (int k = 1; k <= 2; ++k)
-        {
-            const double want = arc.back() * k / 3.0;
-            std::size_t best = cut[k - 1] + 1;
-            for (std::size_t i = best; i + (3 - k) <= n; ++i)
-                if (std::abs(arc[i] - want) < std::abs(arc[best] - want)) best = i;
-            cut[k] = best;
-        }
+        if (sp.size() - 1 < 3) continue;
+        const auto cut = loopCuts(arc);
         for (int k = 0; k < 3; ++k) addCurve(sp, cut[k], cut[k + 1]);
     }
     return fc;
+}
+
+std::size_t appendCrossingCurves(FeatureCurves& fc, const std::vector<IntersectionCurve>& crossings,
+                                 const std::vector<char>& concave)
+{
+    const std::size_t first = fc.curves.size();
+    // Ends of crossing curves are crossing points computed once each, so equal coordinates
+    // are the same point.
+    auto less = [](const Point& a, const Point& b)
+    { return std::tie(a[0], a[1], a[2]) < std::tie(b[0], b[1], b[2]); };
+    std::map<Point, label, decltype(less)> nodeAt(less);
+    auto node = [&](const Point& p)
+    {
+        const auto [it, added] = nodeAt.emplace(p, static_cast<label>(fc.nodes.size()));
+        if (added) fc.nodes.push_back(p);
+        return it->second;
+    };
+    bool isConcave = false; // of the crossing curve being cut
+    auto addCurve = [&](const std::vector<Point>& pts, const std::vector<double>& arc,
+                        std::size_t from, std::size_t to)
+    {
+        FeatureCurve c;
+        c.concave = isConcave;
+        fc.nConcave += isConcave;
+        c.points.assign(pts.begin() + from, pts.begin() + to + 1);
+        for (std::size_t i = from; i <= to; ++i) c.arcLength.push_back(arc[i] - arc[from]);
+        c.startNode = node(pts[from]);
+        c.endNode = node(pts[to]);
+        fc.curves.push_back(std::move(c));
+    };
+    for (std::size_t xi = 0; xi < crossings.size(); ++xi)
+    {
+        const IntersectionCurve& x = crossings[xi];
+        isConcave = !concave.empty() && concave[xi];
+        std::vector<Point> pts = x.points;
+        if (pts.size() < 2) continue;
+        const std::size_t n = pts.size() - 1; // segments
+        // Where the crossing turns sharply (a corner of the crease: a part's edge pierces
+        // the other part there) it is cut, so the corner becomes a node.
+        auto turns = [&](std::size_t i) // at pts[i], between its two segments
+        {
+            const Vector a = pts[i] - pts[i == 0 ? n - 1 : i - 1];
+            const Vector b = pts[i == n ? 1 : i + 1] - pts[i];
+            return a.dot(b) < std::cos(45.0 * M_PI / 180.0) * a.norm() * b.norm();
+        };
+        std::vector<std::size_t> cuts;
+        for (std::size_t i = x.closed ? 0 : 1; i < n; ++i)
+            if (turns(i)) cuts.push_back(i);
+        if (x.closed)
+        {
+            if (n < 3) continue; // a loop needs three pieces
+            // Start the loop at a corner if it has one.
+            if (!cuts.empty() && cuts.front() != 0)
+            {
+                const std::size_t r = cuts.front();
+                std::vector<Point> rotated(pts.begin() + r, pts.end() - 1);
+                rotated.insert(rotated.end(), pts.begin(), pts.begin() + r + 1);
+                pts.swap(rotated);
+                for (std::size_t& c : cuts) c = (c + n - r) % n;
+                std::sort(cuts.begin(), cuts.end());
+            }
+            if (cuts.empty() || cuts.front() != 0) cuts.insert(cuts.begin(), 0);
+        }
+        else
+            cuts.insert(cuts.begin(), 0);
+        cuts.push_back(n);
+        std::vector<double> arc{0.0};
+        for (std::size_t i = 1; i < pts.size(); ++i)
+            arc.push_back(arc.back() + (pts[i] - pts[i - 1]).norm());
+        // A loop in fewer than three pieces: the longest piece is halved until it has three.
+        while (x.closed && cuts.size() < 4)
+        {
+            std::size_t longest = 0;
+            for (std::size_t k = 1; k + 1 < cuts.size(); ++k)
+                if (arc[cuts[k + 1]] - arc[cuts[k]] > arc[cuts[longest + 1]] - arc[cuts[longest]])
+                    longest = k;
+            const std::size_t lo = cuts[longest], hi = cuts[longest + 1];
+            if (hi - lo < 2) break;
+            const double want = 0.5 * (arc[lo] + arc[hi]);
+            std::size_t mid = lo + 1;
+            for (std::size_t i = lo + 1; i < hi; ++i)
+                if (std::abs(arc[i] - want) < std::abs(arc[mid] - want)) mid = i;
+            cuts.insert(cuts.begin() + longest + 1, mid);
+        }
+        if (x.closed && cuts.size() < 4) continue;
+        for (std::size_t k = 0; k + 1 < cuts.size(); ++k) addCurve(pts, arc, cuts[k], cuts[k + 1]);
+    }
+    return first;
+}
+
+std::size_t cutCurvesAtNodes(FeatureCurves& fc, std::size_t nCurves, std::size_t firstNode,
+                             double tol)
+{
+    std::vector<FeatureCurve> out;
+    std::size_t nOut = 0;
+    for (std::size_t c = 0; c < fc.curves.size(); ++c)
+    {
+        if (c >= nCurves)
+        {
+            out.push_back(std::move(fc.curves[c]));
+            continue;
+        }
+        FeatureCurve& curve = fc.curves[c];
+        BoundBox box;
+        for (const Point& p : curve.points) box.add(p);
+        // (arc length, node) of the nodes on the curve, in order along it.
+        std::vector<std::pair<double, label>> at;
+        for (std::size_t n = firstNode; n < fc.nodes.size(); ++n)
+        {
+            const Point& x = fc.nodes[n];
+            bool inBox = true;
+            for (int k = 0; k < 3; ++k)
+                inBox = inBox && x[k] >= box.min[k] - tol && x[k] <= box.max[k] + tol;
+            if (!inBox) continue;
+            double d;
+            const double sx = curve.nearestParameter(x, d);
+            if (d > tol || sx <= tol || sx >= curve.length() - tol) continue;
+            at.emplace_back(sx, static_cast<label>(n));
+        }
+        if (at.empty())
+        {
+            out.push_back(std::move(curve));
+            ++nOut;
+            continue;
+        }
+        std::sort(at.begin(), at.end());
+        // The pieces between consecutive cuts, each from its own polyline points.
+        double from = 0.0;
+        label fromNode = curve.startNode;
+        at.emplace_back(curve.length(), curve.endNode);
+        for (const auto& [to, toNode] : at)
+        {
+            if (to - from <= tol) continue;
+            FeatureCurve piece;
+            piece.concave = curve.concave;
+            piece.startNode = fromNode;
+            piece.endNode = toNode;
+            piece.points.push_back(fromNode == curve.startNode ? curve.points.front()
+                                                               : fc.nodes[fromNode]);
+            piece.arcLength.push_back(0.0);
+            for (std::size_t i = 0; i < curve.points.size(); ++i)
+            {
+                const double si = curve.arcLength[i];
+                if (si <= from + tol || si >= to - tol) continue;
+                piece.points.push_back(curve.points[i]);
+                piece.arcLength.push_back(si - from);
+            }
+            piece.points.push_back(toNode == curve.endNode ? curve.points.back()
+                                                           : fc.nodes[toNode]);
+            piece.arcLength.push_back(to - from);
+            out.push_back(std::move(piece));
+            ++nOut;
+            from = to;
+            fromNode = toNode;
+        }
+    }
+    fc.curves.swap(out);
+    return nOut;
 }
 
 MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& addr,

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "fitting/MeshAddressing.hpp"
+#include "surface/SurfaceIntersections.hpp"
 #include "surface/TriSurface.hpp"
 
 namespace pm
@@ -46,6 +47,23 @@ struct FeatureCurves
 
 // From the feature chains of s (the surface points along each chain) and its triangles.
 FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains);
+
+// Appends the curves where the surface crosses itself (surfaceIntersections) to fc, cut
+// where they turn by more than 45 degrees (a part's edge pierces the other part there:
+// a corner of the crease); ends at the same place share a node; a closed loop is cut in
+// at least three pieces (the longest halved until it has three). concave (one per crossing curve,
+// or empty: all convex) comes from the caller: only the mesh knows which side of a crossing is
+// meshed. Returns the index of the first appended curve; the pieces follow in the crossings' order.
+std::size_t appendCrossingCurves(FeatureCurves& fc, const std::vector<IntersectionCurve>& crossings,
+                                 const std::vector<char>& concave = {});
+
+// Cuts each of the curves [0, nCurves) at the nodes from firstNode on that lie on it (within
+// tol of it, farther than tol from its ends), in place: a feature edge of one part that
+// pierces another part has a crossing curve's corner on it, and only its piece on the meshed
+// side can be followed (its far end lies outside the mesh). Returns the new count of those
+// curves (the curves after them keep their order).
+std::size_t cutCurvesAtNodes(FeatureCurves& fc, std::size_t nCurves, std::size_t firstNode,
+                             double tol);
 
 struct FeatureChainOptions
 {
