@@ -292,7 +292,8 @@ const std::vector<std::string>& laterStageMeshDictKeywords()
                                             "enforceGeometryConstraints",
                                             "edgeFile",
                                             "boundaryFitting",
-                                            "featureAngle"};
+                                            "featureAngle",
+                                            "followSurfaceCrossings"};
     return k;
 }
 

@@ -135,6 +135,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     }
     if (layerDict) readBoundaryLayerSettings(*layerDict, {}); // checks the values now
     const MeshQualityLimits qualityLimits = readMeshQualityLimits(meshDict);
+    const bool followCrossings = meshDict.getOrDefault<bool>("followSurfaceCrossings", true);
 
     Timer timer;
     stageHeader("Surface");
@@ -224,6 +225,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         fitOptions.captureFeatures = lastStage >= stageIndex("edgeExtraction");
         if (lastStage < stageIndex("meshOptimisation")) fitOptions.nOptimisationCycles = 0;
         fitOptions.features.featureAngle = meshDict.getOrDefault<double>("featureAngle", 45.0);
+        fitOptions.features.followCrossings = followCrossings;
         fitOptions.guard.maxNonOrtho = qualityLimits.maxNonOrthogonality;
         fitOptions.guard.maxSkewness = qualityLimits.maxSkewness;
         // Layers to come repeat the surface mesh's non-orthogonality on every side face: the

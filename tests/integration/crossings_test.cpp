@@ -29,7 +29,8 @@ const fs::path binDir = PM_BIN_DIR;
 
 // The far-field box [-2, 2]^3 with body (a surfaceGenerate part named body) through its
 // side x = 2, meshed at cell size 0.1 next to the body.
-fs::path piercedCase(const std::string& name, const std::string& body)
+fs::path piercedCase(const std::string& name, const std::string& body,
+                     const std::string& extra = "")
 {
     const fs::path c = pm::test::scratchPath("crossings_" + name);
     fs::remove_all(c);
@@ -44,7 +45,8 @@ fs::path piercedCase(const std::string& name, const std::string& body)
     std::ofstream(c / "system" / "meshDict")
         << "FoamFile { version 2.0; format ascii; class dictionary; object meshDict; }\n"
            "surfaceFile \"body.stl\";\nmaxCellSize 0.4;\n"
-           "localRefinement { body { cellSize 0.1; } }\n";
+           "localRefinement { body { cellSize 0.1; } }\n"
+        << extra;
     const CommandResult g = run((binDir / "surfaceGenerate").string() + " -case " + c.string());
     EXPECT_EQ(g.status, 0) << g.output;
     return c;
@@ -156,4 +158,21 @@ TEST(CrossingCapture, BoxThroughTheFarFieldIsMostlyFollowedAlongTheCrossing)
     EXPECT_NE(m.log.output.find(", 4 of them found on the mesh"), std::string::npos)
         << m.log.output;
     EXPECT_LE(uncoveredOnRectangle(m.caseDir), 0.1 * 4 * 39);
+}
+
+// followSurfaceCrossings no: the crossing is not looked for, and the mesh cuts the crease.
+TEST(CrossingCapture, FollowSurfaceCrossingsNoLeavesTheCrossing)
+{
+    const fs::path c =
+        piercedCase("ballOff", "type sphere; centre (2.15 0.03 -0.02); radius 0.6; levels 4;",
+                    "followSurfaceCrossings no;\n");
+    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(r.output.find("crosses itself"), std::string::npos) << r.output;
+    FeatureCurves fc;
+    appendCrossingCurves(fc, surfaceIntersections(readSurface(c / "body.stl")).curves);
+    const PolyMesh mesh = readPolyMesh(c / "constant" / "polyMesh");
+    int uncovered = 0;
+    for (const FeatureCurve& curve : fc.curves) uncovered += uncoveredSamples(mesh, curve);
+    EXPECT_GT(uncovered, 100); // of 117: the boundary faces straddle the crease
 }

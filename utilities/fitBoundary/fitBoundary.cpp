@@ -23,6 +23,8 @@ int main(int argc, char** argv)
                      "Fits the boundary of the morphed template in constant/polyMesh to the "
                      "surface of system/meshDict and writes the final mesh");
     args.addFlag("noFeatures", "do not capture feature edges and corners");
+    args.addFlag("noCrossings", "do not follow the lines where the surface crosses itself "
+                                "(meshDict followSurfaceCrossings)");
     args.addFlag("ascii", "write the polyMesh in ascii instead of binary");
     args.addOption("featureAngle", "DEGREES",
                    "angle between triangle normals that makes a feature edge (45)");
@@ -48,6 +50,9 @@ int main(int argc, char** argv)
             pm::BoundaryFitterOptions options;
             options.captureFeatures = !a.found("noFeatures");
             options.features.featureAngle = a.optionScalar("featureAngle", 45.0);
+            options.features.followCrossings =
+                meshDict.getOrDefault<bool>("followSurfaceCrossings", true) &&
+                !a.found("noCrossings");
             const pm::MeshQualityLimits limits = pm::readMeshQualityLimits(meshDict);
             options.guard.maxNonOrtho = limits.maxNonOrthogonality;
             options.guard.maxSkewness = limits.maxSkewness;
