@@ -148,14 +148,14 @@ CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
 
 CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
                              const std::vector<Point>& points, label c, const FittingGeometry& geom,
-                             const std::vector<char>& faceState, char sameState)
+                             const char* same)
 {
     const auto faces = addr.cellFaces[c];
     FaceBuffer fb(faces.size());
     for (std::size_t i = 0; i < faces.size(); ++i)
     {
         const label f = faces[i];
-        if (faceState[f] == sameState)
+        if (same[i])
         {
             fb.centre[i] = geom.faceCentres[f];
             fb.area[i] = geom.faceAreas[f];

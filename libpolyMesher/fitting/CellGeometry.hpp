@@ -129,12 +129,12 @@ private:
     FittingGeometry& geom_;
 };
 
-// Shape of cell c with the given point positions, the faces f with faceState[f] ==
-// sameState taken from geom (the caller knows they have the same figures there: no
-// point of theirs differs), the others computed; the numbers of cellShape.
+// Shape of cell c with the given point positions, the i-th face of addr.cellFaces[c] taken
+// from geom where same[i] is non-zero (the caller knows it has the same figures there: no
+// point of it differs), the others computed; the numbers of cellShape.
 CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
                              const std::vector<Point>& points, label c, const FittingGeometry& geom,
-                             const std::vector<char>& faceState, char sameState);
+                             const char* same);
 
 // Shape of cell c from the figures of its faces given by slot: the i-th face of
 // addr.cellFaces[c] has centre centres[slots[i]] and area areas[slots[i]]; the numbers of

@@ -97,8 +97,57 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr,
 
 namespace
 {
-// The guard for any reference: moved lists the points away from their reference position,
-// refOf(p) gives the reference position of a point not yet blended, and
+// A set of labels (points, cells or faces) as an ascending list. A set that is a large part
+// of the mesh also has a flag per label, for membership without a search; a small one has
+// none, so a guard over a few points costs time and memory by those points, not by the mesh
+// (the feature capture guards each point it moves alone: the passes and arrays of the mesh's
+// size were most of that time).
+struct LabelSet
+{
+    std::vector<label> list;
+    std::vector<char> flag; // empty for a small set
+
+    // From labels below n, with repeats, in any order: forEach(fn) calls fn with each of
+    // them, nItems of them in all. A large set is marked, not listed and sorted (no list of
+    // every repeat is held).
+    template <class ForEach> void assign(std::size_t nItems, label n, const ForEach& forEach)
+    {
+        list.clear();
+        flag.clear();
+        if (nItems * 16 < std::size_t(n))
+        {
+            list.reserve(nItems);
+            forEach([&](label x) { list.push_back(x); });
+            std::sort(list.begin(), list.end());
+            list.erase(std::unique(list.begin(), list.end()), list.end());
+            return;
+        }
+        flag.assign(n, 0);
+        forEach([&](label x) { flag[x] = 1; });
+        for (label x = 0; x < n; ++x)
+            if (flag[x]) list.push_back(x);
+    }
+    bool contains(label x) const
+    {
+        if (!flag.empty()) return flag[x] != 0;
+        return std::binary_search(list.begin(), list.end(), x);
+    }
+    // Position of x, which is in the set.
+    label indexOf(label x) const
+    {
+        return static_cast<label>(std::lower_bound(list.begin(), list.end(), x) - list.begin());
+    }
+};
+
+// Sorts v and drops repeats.
+void sortUnique(std::vector<label>& v)
+{
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
+// The guard for any reference: moved lists the points away from their reference position
+// (ascending), refOf(p) gives the reference position of a point not yet blended, and
 // withReference(fn) calls fn with every point at its reference position.
 template <class RefOf, class WithReference>
 QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
@@ -118,50 +167,58 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
     // Only the faces of cells with a point away from its reference position can differ
     // from the reference (and so fail); every other face is its reference shape, and
     // stays so while points are blended back.
-    // Figures of candidates are kept in lists by candidate index (cellSlot, or a binary
-    // search in cFaces), so a guard over a small region needs little memory.
-    std::vector<label> cellSlot(nC, noLabel);
-    std::vector<char> candidateFace(nF, 0);
-    for (label p : moved)
+    // Figures of candidates are kept in lists by candidate index (a search in the candidate
+    // cells and faces), so a guard over a small region needs little memory.
+    LabelSet cCells, cFaces;
     {
-        for (label c : addr.pointCells[p]) cellSlot[c] = 0;
-    }
-    std::vector<label> cCells, cFaces;
-    for (label c = 0; c < nC; ++c)
-    {
-        if (cellSlot[c] == noLabel) continue;
-        cellSlot[c] = static_cast<label>(cCells.size());
-        cCells.push_back(c);
-        for (label f : addr.cellFaces[c]) candidateFace[f] = 1;
-    }
-    for (label f = 0; f < nF; ++f)
-    {
-        if (candidateFace[f]) cFaces.push_back(f);
+        std::size_t n = 0;
+        for (label p : moved) n += addr.pointCells[p].size();
+        cCells.assign(n, nC,
+                      [&](const auto& fn)
+                      {
+                          for (label p : moved)
+                              for (label c : addr.pointCells[p]) fn(c);
+                      });
+        n = 0;
+        for (label c : cCells.list) n += addr.cellFaces[c].size();
+        cFaces.assign(n, nF,
+                      [&](const auto& fn)
+                      {
+                          for (label c : cCells.list)
+                              for (label f : addr.cellFaces[c]) fn(f);
+                      });
     }
     // A candidate face with no point away from its reference position (2) has the same
     // figures in the reference as now: they are taken from geom, not recomputed.
+    // faceState by candidate index.
+    std::vector<char> faceState(cFaces.list.size(), 0);
     {
-        std::vector<char> pointMoved(nP, 0);
-        for (label p : moved) pointMoved[p] = 1;
-        tbb::parallel_for(std::size_t(0), cFaces.size(),
+        // Many moved points: a flag each; few: a search in moved.
+        std::vector<char> movedFlag;
+        if (moved.size() * 16 >= std::size_t(nP))
+        {
+            movedFlag.assign(nP, 0);
+            for (label p : moved) movedFlag[p] = 1;
+        }
+        auto isMoved = [&](label v)
+        {
+            return movedFlag.empty() ? std::binary_search(moved.begin(), moved.end(), v)
+                                     : movedFlag[v] != 0;
+        };
+        tbb::parallel_for(std::size_t(0), cFaces.list.size(),
                           [&](std::size_t i)
                           {
-                              const label f = cFaces[i];
-                              char any = 0;
-                              for (label v : mesh.face(f)) any |= pointMoved[v];
-                              candidateFace[f] = any ? 1 : 2;
+                              bool any = false;
+                              for (label v : mesh.face(cFaces.list[i])) any = any || isMoved(v);
+                              faceState[i] = any ? 1 : 2;
                           });
     }
     // Reference figures by candidate index, learnt only for the faces outside the bound now
     // (a face inside it does not fail whatever its reference) and kept only where they can
     // decide (see plainReference). refState: 0 not learnt, 1 plain, 2 kept.
-    std::vector<char> refState(cFaces.size(), 0);
+    std::vector<char> refState(cFaces.list.size(), 0);
     std::vector<label> keptSlots; // candidate indices, ascending
     std::vector<FaceFigures> keptFig;
-    auto candidateIndex = [&](label f) {
-        return static_cast<label>(std::lower_bound(cFaces.begin(), cFaces.end(), f) -
-                                  cFaces.begin());
-    };
     // The reference figures of the candidate faces need (candidate indices, ascending, not
     // learnt): the same numbers as from the reference shapes of every candidate cell.
     std::vector<label> refCells, newSlots;
@@ -173,40 +230,52 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
         refCells.clear();
         for (label i : need)
         {
-            const label f = cFaces[i];
-            if (cellSlot[mesh.owner[f]] != noLabel) refCells.push_back(mesh.owner[f]);
-            if (f < mesh.nInternalFaces() && cellSlot[mesh.neighbour[f]] != noLabel)
+            const label f = cFaces.list[i];
+            if (cCells.contains(mesh.owner[f])) refCells.push_back(mesh.owner[f]);
+            if (f < mesh.nInternalFaces() && cCells.contains(mesh.neighbour[f]))
                 refCells.push_back(mesh.neighbour[f]);
         }
-        std::sort(refCells.begin(), refCells.end());
-        refCells.erase(std::unique(refCells.begin(), refCells.end()), refCells.end());
+        sortUnique(refCells);
         refCell.resize(refCells.size());
         refFig.resize(need.size());
         withReference(
             [&](const std::vector<Point>& reference)
             {
                 tbb::parallel_for(std::size_t(0), refCells.size(),
-                                  [&](std::size_t k) {
+                                  [&](std::size_t k)
+                                  {
+                                      // Every face of a candidate cell is a candidate face.
+                                      const label c = refCells[k];
+                                      const auto faces = addr.cellFaces[c];
+                                      char local[64];
+                                      std::vector<char> heap;
+                                      char* same = local;
+                                      if (faces.size() > 64)
+                                      {
+                                          heap.resize(faces.size());
+                                          same = heap.data();
+                                      }
+                                      for (std::size_t j = 0; j < faces.size(); ++j)
+                                          same[j] = faceState[cFaces.indexOf(faces[j])] == 2;
                                       refCell[k] =
-                                          cellShapeReusing(mesh, addr, reference, refCells[k], geom,
-                                                           candidateFace, 2);
+                                          cellShapeReusing(mesh, addr, reference, c, geom, same);
                                   });
                 // Other cells have no point away from the reference: as they are now.
                 auto refShape = [&](label c) -> const CellFigures&
                 {
-                    if (cellSlot[c] == noLabel) return geom.cells[c];
-                    return refCell[std::lower_bound(refCells.begin(), refCells.end(), c) -
-                                   refCells.begin()];
+                    const auto it = std::lower_bound(refCells.begin(), refCells.end(), c);
+                    if (it == refCells.end() || *it != c) return geom.cells[c];
+                    return refCell[it - refCells.begin()];
                 };
                 tbb::parallel_for(
                     std::size_t(0), need.size(),
                     [&](std::size_t j)
                     {
-                        const label f = cFaces[need[j]];
+                        const label f = cFaces.list[need[j]];
                         const bool internal = f < mesh.nInternalFaces();
                         Point refCentre;
                         Vector refArea;
-                        if (candidateFace[f] == 2)
+                        if (faceState[need[j]] == 2)
                         {
                             refCentre = geom.faceCentres[f];
                             refArea = geom.faceAreas[f];
@@ -262,42 +331,54 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
             keptSlots.begin();
         return failsBound(now, keptFig[k], cosBound, options.maxSkewness);
     };
-    std::vector<char> bad(nF, 0);
+    // Whether a candidate face fails, by candidate index.
+    std::vector<char> bad(cFaces.list.size(), 0);
     std::vector<label> need;
     {
-        std::vector<char> out(cFaces.size(), 0);
-        tbb::parallel_for(std::size_t(0), cFaces.size(),
-                          [&](std::size_t i) { out[i] = outside(cFaces[i]); });
-        for (std::size_t i = 0; i < cFaces.size(); ++i)
+        std::vector<char> out(cFaces.list.size(), 0);
+        tbb::parallel_for(std::size_t(0), cFaces.list.size(),
+                          [&](std::size_t i) { out[i] = outside(cFaces.list[i]); });
+        for (std::size_t i = 0; i < cFaces.list.size(); ++i)
             if (out[i]) need.push_back(static_cast<label>(i));
     }
     learnReference(need);
     tbb::parallel_for(std::size_t(0), need.size(),
-                      [&](std::size_t j)
-                      { bad[cFaces[need[j]]] = fails(need[j], cFaces[need[j]]); });
-    std::vector<label> badFaces;
+                      [&](std::size_t j) { bad[need[j]] = fails(need[j], cFaces.list[need[j]]); });
+    // Candidate indices, ascending (as the faces).
+    std::vector<label> badSlots;
     for (label i : need)
     {
-        if (bad[cFaces[i]]) badFaces.push_back(cFaces[i]);
+        if (bad[i]) badSlots.push_back(i);
     }
-    res.nBadFacesBefore = static_cast<label>(badFaces.size());
-    if (badFaces.empty()) return res;
+    res.nBadFacesBefore = static_cast<label>(badSlots.size());
+    if (badSlots.empty()) return res;
 
-    // The points blended back so far: their fitted position and alpha (1: fitted position,
-    // 0: reference position); every other point is at its fitted position, alpha 1.
-    std::vector<label> blendIndex(nP, noLabel);
+    // The points blended back so far (ascending, blendPoints; blendSlot: their index into
+    // fitted, refPos and alpha), their fitted position and alpha (1: fitted position, 0:
+    // reference position); every other point is at its fitted position, alpha 1.
+    std::vector<label> blendPoints, blendSlot;
     std::vector<Point> fitted, refPos;
     std::vector<double> alpha;
-    auto alphaOf = [&](label p) { return blendIndex[p] == noLabel ? 1.0 : alpha[blendIndex[p]]; };
-    std::vector<char> pointMark(nP, 0), cellMark(nC, 0), faceMark(nF, 0);
-    std::vector<label> changed, dirtyCells, checkFaces, nextBad;
-    for (int round = 0; round < options.maxRounds && !badFaces.empty(); ++round)
+    auto blendIndex = [&](label p) -> label
+    {
+        const auto it = std::lower_bound(blendPoints.begin(), blendPoints.end(), p);
+        return it != blendPoints.end() && *it == p ? blendSlot[it - blendPoints.begin()] : noLabel;
+    };
+    auto alphaOf = [&](label p)
+    {
+        const label k = blendIndex(p);
+        return k == noLabel ? 1.0 : alpha[k];
+    };
+    std::vector<label> changed, dirtyCells, checkFaces, checkSlots, nextBad;
+    std::vector<label> newPoints, mergedPoints, mergedSlot;
+    for (int round = 0; round < options.maxRounds && !badSlots.empty(); ++round)
     {
         res.nRounds = round + 1;
         // Points of the cells on both sides of every failing face step back.
         changed.clear();
-        for (label f : badFaces)
+        for (label i : badSlots)
         {
+            const label f = cFaces.list[i];
             const label cells[2] = {mesh.owner[f],
                                     f < mesh.nInternalFaces() ? mesh.neighbour[f] : noLabel};
             for (label c : cells)
@@ -305,102 +386,112 @@ QualityGuardResult guardMoved(PolyMesh& mesh, const MeshAddressing& addr,
                 if (c == noLabel) continue;
                 for (label cfi : addr.cellFaces[c])
                 {
-                    for (label v : mesh.face(cfi))
-                    {
-                        if (!pointMark[v] && alphaOf(v) > 0.0)
-                        {
-                            pointMark[v] = 1;
-                            changed.push_back(v);
-                        }
-                    }
+                    for (label v : mesh.face(cfi)) changed.push_back(v);
                 }
             }
         }
+        sortUnique(changed);
+        changed.erase(std::remove_if(changed.begin(), changed.end(),
+                                     [&](label v) { return !(alphaOf(v) > 0.0); }),
+                      changed.end());
         if (changed.empty()) break; // every failing face is back at its reference shape
-        std::sort(changed.begin(), changed.end());
         dirtyCells.clear();
+        newPoints.clear();
         for (label v : changed)
         {
-            pointMark[v] = 0;
-            if (blendIndex[v] == noLabel)
+            label k = blendIndex(v);
+            if (k == noLabel)
             {
-                blendIndex[v] = static_cast<label>(fitted.size());
+                k = static_cast<label>(fitted.size());
+                newPoints.push_back(v);
                 fitted.push_back(mesh.points[v]);
                 refPos.push_back(refOf(v));
                 alpha.push_back(1.0);
             }
-            const label k = blendIndex[v];
             alpha[k] = alpha[k] > 0.2 ? alpha[k] - 0.25 : 0.0;
             geom.recordStart(v, mesh.points[v]);
             mesh.points[v] = refPos[k] + alpha[k] * (fitted[k] - refPos[k]);
-            for (label c : addr.pointCells[v])
+            for (label c : addr.pointCells[v]) dirtyCells.push_back(c);
+        }
+        // The new blended points (ascending, their slots from the end of fitted) merged in.
+        if (!newPoints.empty())
+        {
+            const label first = static_cast<label>(fitted.size() - newPoints.size());
+            mergedPoints.clear();
+            mergedSlot.clear();
+            std::size_t a = 0, b = 0;
+            while (a < blendPoints.size() || b < newPoints.size())
             {
-                if (!cellMark[c])
+                if (b == newPoints.size() ||
+                    (a < blendPoints.size() && blendPoints[a] < newPoints[b]))
                 {
-                    cellMark[c] = 1;
-                    dirtyCells.push_back(c);
+                    mergedPoints.push_back(blendPoints[a]);
+                    mergedSlot.push_back(blendSlot[a++]);
+                }
+                else
+                {
+                    mergedPoints.push_back(newPoints[b]);
+                    mergedSlot.push_back(first + static_cast<label>(b++));
                 }
             }
+            blendPoints.swap(mergedPoints);
+            blendSlot.swap(mergedSlot);
         }
-        std::sort(dirtyCells.begin(), dirtyCells.end());
+        sortUnique(dirtyCells);
         checkFaces.clear();
         for (label c : dirtyCells)
         {
-            cellMark[c] = 0;
-            for (label f : addr.cellFaces[c])
-            {
-                if (!faceMark[f])
-                {
-                    faceMark[f] = 1;
-                    checkFaces.push_back(f);
-                }
-            }
+            for (label f : addr.cellFaces[c]) checkFaces.push_back(f);
         }
-        std::sort(checkFaces.begin(), checkFaces.end());
+        sortUnique(checkFaces);
+        // Only candidate faces can fail: the others are their reference shape.
+        checkSlots.clear();
+        for (label f : checkFaces)
+        {
+            if (cFaces.contains(f)) checkSlots.push_back(cFaces.indexOf(f));
+        }
         geom.update(mesh, addr, changed);
         // First which faces are outside the bound now (bad holds it for the time), then the
         // reference of those not learnt yet, then whether they fail.
-        tbb::parallel_for(std::size_t(0), checkFaces.size(),
-                          [&](std::size_t i)
+        tbb::parallel_for(std::size_t(0), checkSlots.size(),
+                          [&](std::size_t j)
                           {
-                              const label f = checkFaces[i];
-                              bad[f] = candidateFace[f] && outside(f);
+                              const label i = checkSlots[j];
+                              bad[i] = outside(cFaces.list[i]);
                           });
         need.clear();
-        for (label f : checkFaces)
+        for (label i : checkSlots)
         {
-            if (!bad[f]) continue;
-            const label i = candidateIndex(f);
-            if (!refState[i]) need.push_back(i);
+            if (bad[i] && !refState[i]) need.push_back(i);
         }
         learnReference(need);
-        tbb::parallel_for(std::size_t(0), checkFaces.size(),
-                          [&](std::size_t i)
+        tbb::parallel_for(std::size_t(0), checkSlots.size(),
+                          [&](std::size_t j)
                           {
-                              const label f = checkFaces[i];
-                              if (bad[f]) bad[f] = fails(candidateIndex(f), f);
+                              const label i = checkSlots[j];
+                              if (bad[i]) bad[i] = fails(i, cFaces.list[i]);
                           });
-        for (label f : checkFaces) faceMark[f] = 0;
         // Faces not checked keep their state: the failing ones are the old failing ones
         // and the checked ones that fail now.
         nextBad.clear();
-        std::set_union(badFaces.begin(), badFaces.end(), checkFaces.begin(), checkFaces.end(),
+        std::set_union(badSlots.begin(), badSlots.end(), checkSlots.begin(), checkSlots.end(),
                        std::back_inserter(nextBad));
-        badFaces.clear();
-        for (label f : nextBad)
+        badSlots.clear();
+        for (label i : nextBad)
         {
-            if (bad[f]) badFaces.push_back(f);
+            if (bad[i]) badSlots.push_back(i);
         }
     }
-    res.nBadFacesAfter = static_cast<label>(badFaces.size());
+    res.nBadFacesAfter = static_cast<label>(badSlots.size());
 
     // Report the points that gave up (part of) their fitted position.
     BoundBox box;
     label nLogged = 0;
-    for (label p = 0; p < nP; ++p)
+    for (std::size_t b = 0; b < blendPoints.size(); ++b)
     {
-        const label k = blendIndex[p];
-        if (k == noLabel || alpha[k] >= 1.0) continue;
+        const label p = blendPoints[b];
+        const label k = blendSlot[b];
+        if (alpha[k] >= 1.0) continue;
         ++res.nBlendedPoints;
         if (!addr.isBoundaryPoint[p]) continue;
         ++res.nReleasedBoundaryPoints;

@@ -113,6 +113,66 @@ TEST(QualityGuard, JournalReferenceMatchesFullCopy)
     EXPECT_EQ(m.points, dense.points);
 }
 
+// A guard over a few points of a larger mesh keeps its sets as sorted lists (no array of
+// the mesh's size): the journal and the full-copy references still give the same mesh,
+// and the faces the moves pushed past the bound are brought back within it.
+TEST(QualityGuard, SmallRegionOfALargeMeshMatchesFullCopy)
+{
+    const int n = 24;
+    PolyMesh m = test::hexBlock(n, 0.0, 1.0);
+    const MeshAddressing addr(m);
+    test::perturbInterior(m, addr.isBoundaryPoint, 0.03 * 5.0 / n, 3);
+    const std::vector<Point> start = m.points;
+    const double h = 1.0 / n;
+    std::vector<label> movers;
+    std::vector<Point> trial;
+    for (label q = 0; q < m.nPoints(); ++q)
+    {
+        if ((m.points[q] - Point(0.4, 0.4, 0.4)).norm() < 1.25 * h && !addr.isBoundaryPoint[q])
+        {
+            movers.push_back(q);
+            trial.push_back(m.points[q] + h * Point(0.8, 0.75, 0.0));
+        }
+    }
+    ASSERT_GT(movers.size(), 1u);
+    // Few enough for the sparse sets: the cells of the moved points are a small part.
+    ASSERT_LT(16 * 8 * movers.size(), std::size_t(m.nCells()));
+    QualityGuardOptions opt;
+    opt.maxSkewness = 0.3;
+    opt.maxNonOrtho = 20.0;
+    SafeMoveOptions safe;
+    safe.minTetQuality = 0.0;
+
+    PolyMesh dense = m;
+    FittingGeometry geomDense(dense, addr);
+    std::vector<Point> trialDense = trial;
+    moveSafely(dense, addr, movers, trialDense, safe, geomDense);
+    const QualityGuardResult rd = guardQuality(dense, addr, start, opt, geomDense);
+
+    FittingGeometry geom(m, addr);
+    PointJournal journal(m.nPoints());
+    QualityGuardResult rs;
+    {
+        const JournalScope recording(geom, journal);
+        moveSafely(m, addr, movers, trial, safe, geom);
+        rs = guardQuality(m, addr, journal, opt, geom);
+    }
+    EXPECT_GT(rd.nBadFacesBefore, 0);
+    EXPECT_GT(rd.nBlendedPoints, 0);
+    EXPECT_EQ(rd.nBadFacesAfter, 0);
+    EXPECT_EQ(rs.nBadFacesBefore, rd.nBadFacesBefore);
+    EXPECT_EQ(rs.nBadFacesAfter, rd.nBadFacesAfter);
+    EXPECT_EQ(rs.nBlendedPoints, rd.nBlendedPoints);
+    EXPECT_EQ(m.points, dense.points);
+    // The geometry kept up to date is the one a fresh build gives.
+    const FittingGeometry fresh(m, addr);
+    EXPECT_EQ(geom.faceCentres, fresh.faceCentres);
+    EXPECT_EQ(geom.faceAreas, fresh.faceAreas);
+    // A second guard finds nothing left to do.
+    const QualityGuardResult again = guardQuality(m, addr, start, opt, geom);
+    EXPECT_EQ(again.nBadFacesBefore, 0);
+}
+
 // The journal guard swaps the start positions into the mesh for a while: on return the
 // journal holds them again, so a second guard over it gives the same answer.
 TEST(QualityGuard, JournalIsUnchangedByTheGuard)
