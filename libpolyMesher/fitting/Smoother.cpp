@@ -99,8 +99,14 @@ std::vector<label> bandPoints(const PolyMesh& mesh, const MeshAddressing& addr,
                               const std::vector<label>& seeds, int nLayers)
 {
     std::vector<char> pointIn(mesh.nPoints(), 0), cellIn(mesh.nCells(), 0);
-    std::vector<label> front = seeds, next;
-    for (label p : front) pointIn[p] = 1;
+    std::vector<label> front, next, out;
+    for (label p : seeds)
+    {
+        if (pointIn[p]) continue;
+        pointIn[p] = 1;
+        front.push_back(p);
+    }
+    out = front;
     for (int layer = 0; layer < nLayers && !front.empty(); ++layer)
     {
         next.clear();
@@ -117,13 +123,20 @@ std::vector<label> bandPoints(const PolyMesh& mesh, const MeshAddressing& addr,
                         if (pointIn[v]) continue;
                         pointIn[v] = 1;
                         next.push_back(v);
+                        out.push_back(v);
                     }
                 }
             }
         }
         front.swap(next);
     }
-    std::vector<label> out;
+    // Ascending: a small band by sorting what it found, a large one by a pass over the marks.
+    if (out.size() * 16 < std::size_t(mesh.nPoints()))
+    {
+        std::sort(out.begin(), out.end());
+        return out;
+    }
+    out.clear();
     for (label p = 0; p < mesh.nPoints(); ++p)
     {
         if (pointIn[p]) out.push_back(p);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <tbb/global_control.h>
 
 #include "TestMeshes.hpp"
@@ -85,4 +87,30 @@ TEST(Smoother, LowersNonOrthogonalityOfPerturbedBlock)
     EXPECT_LT(after.avgNonOrtho, 0.5 * before.avgNonOrtho);
     std::cout << "non-ortho max " << before.maxNonOrtho << " -> " << after.maxNonOrtho << ", avg "
               << before.avgNonOrtho << " -> " << after.avgNonOrtho << "\n";
+}
+
+// The band of a seed: one layer is the points of the seed's cells, ascending (found by
+// sorting what the growth reached); enough layers reach every point (read off the marks).
+TEST(Smoother, BandPointsOfOneSeed)
+{
+    const int n = 10;
+    const PolyMesh m = test::hexBlock(n, 0.0, 1.0);
+    const MeshAddressing addr(m);
+    // The interior point nearest the middle: its 8 cells hold 27 points.
+    label seed = 0;
+    for (label p = 1; p < m.nPoints(); ++p)
+    {
+        if ((m.points[p] - Point(0.5, 0.5, 0.5)).norm() <
+            (m.points[seed] - Point(0.5, 0.5, 0.5)).norm())
+            seed = p;
+    }
+    const std::vector<label> one = bandPoints(m, addr, {seed, seed}, 1);
+    ASSERT_EQ(one.size(), 27u);
+    EXPECT_TRUE(std::is_sorted(one.begin(), one.end()));
+    EXPECT_TRUE(std::binary_search(one.begin(), one.end(), seed));
+    for (label p : one)
+        EXPECT_LE((m.points[p] - m.points[seed]).lpNorm<Eigen::Infinity>(), 1.5 / n);
+    const std::vector<label> all = bandPoints(m, addr, {seed}, n);
+    ASSERT_EQ(all.size(), std::size_t(m.nPoints()));
+    for (label p = 0; p < m.nPoints(); ++p) EXPECT_EQ(all[p], p);
 }
