@@ -203,37 +203,58 @@ struct IdealPlanes
         {
             pointEdges.offsets.assign(points.size() + 1, 0);
         }
-        // Each face of a point once: from its owner cell, which holds the point too.
-        std::vector<label> pointFaces;
-        pointSlots.offsets.reserve(points.size() + 1);
-        for (label p : points)
+        // The faces, ascending: those with a moving point, marked in parallel.
         {
-            for (label c : addr.pointCells[p])
-            {
-                for (label f : addr.cellFaces[c])
-                {
-                    if (m.owner[f] == c && faceHasPoint(m, f, p)) pointFaces.push_back(f);
-                }
-            }
-            pointSlots.offsets.push_back(static_cast<label>(pointFaces.size()));
-        }
-        // The faces, ascending, from a mark per face: no sorted copy of pointFaces.
-        {
-            std::vector<char> faceIn(m.nFaces(), 0);
-            for (label f : pointFaces) faceIn[f] = 1;
+            std::vector<char> pointIn(m.nPoints(), 0), faceIn(m.nFaces(), 0);
+            for (label p : points) pointIn[p] = 1;
+            tbb::parallel_for(label(0), m.nFaces(),
+                              [&](label f)
+                              {
+                                  char in = 0;
+                                  for (label v : m.face(f)) in |= pointIn[v];
+                                  faceIn[f] = in;
+                              });
             for (label f = 0; f < m.nFaces(); ++f)
             {
                 if (faceIn[f]) faces.push_back(f);
             }
         }
         faces.shrink_to_fit();
-        pointSlots.list.resize(pointFaces.size());
-        tbb::parallel_for(std::size_t(0), pointFaces.size(),
+        // Each face of a point once: from its owner cell, which holds the point too. Counted,
+        // then listed as slots in faces, per point in parallel (in the order of one pass), with
+        // no list of the faces themselves held.
+        auto forFacesOf = [&](label p, const auto& fn)
+        {
+            for (label c : addr.pointCells[p])
+            {
+                for (label f : addr.cellFaces[c])
+                {
+                    if (m.owner[f] == c && faceHasPoint(m, f, p)) fn(f);
+                }
+            }
+        };
+        pointSlots.offsets.assign(points.size() + 1, 0);
+        tbb::parallel_for(std::size_t(0), points.size(),
                           [&](std::size_t i)
                           {
-                              pointSlots.list[i] = static_cast<label>(
-                                  std::lower_bound(faces.begin(), faces.end(), pointFaces[i]) -
-                                  faces.begin());
+                              label n = 0;
+                              forFacesOf(points[i], [&](label) { ++n; });
+                              pointSlots.offsets[i + 1] = n;
+                          });
+        for (std::size_t i = 0; i < points.size(); ++i)
+            pointSlots.offsets[i + 1] += pointSlots.offsets[i];
+        pointSlots.list.resize(pointSlots.offsets.back());
+        tbb::parallel_for(std::size_t(0), points.size(),
+                          [&](std::size_t i)
+                          {
+                              label k = pointSlots.offsets[i];
+                              forFacesOf(points[i],
+                                         [&](label f)
+                                         {
+                                             pointSlots.list[k++] = static_cast<label>(
+                                                 std::lower_bound(faces.begin(), faces.end(), f) -
+                                                 faces.begin());
+                                         });
                           });
     }
 

@@ -1,6 +1,7 @@
 #include "fitting/SafeMove.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 
 #include <tbb/parallel_for.h>
@@ -111,11 +112,16 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     }
     else
     {
+        // Marked in parallel: every writer stores the same 1 (atomically, so no two writes
+        // race), and the list is then read off in cell order.
         std::vector<char> cellFlag(nC, 0);
-        for (label p : moved)
-        {
-            for (label c : addr.pointCells[p]) cellFlag[c] = 1;
-        }
+        tbb::parallel_for(
+            std::size_t(0), moved.size(),
+            [&](std::size_t i)
+            {
+                for (label c : addr.pointCells[moved[i]])
+                    std::atomic_ref<char>(cellFlag[c]).store(1, std::memory_order_relaxed);
+            });
         for (label c = 0; c < nC; ++c)
         {
             if (cellFlag[c]) affected.push_back(c);
