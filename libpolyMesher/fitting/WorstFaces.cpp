@@ -412,8 +412,14 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
         const label p = pts[ip];
         to = mesh.points[p];
         nb.set(p);
+        // Whether the worst face around p is above the threshold needs no skewness, tet
+        // quality nor soft maximum (the same worst cosine as the full figures).
+        if (lowerMax)
+        {
+            nb.evaluate(to, now, false, false);
+            if (now.worstCos >= thresholdCos) return 0;
+        }
         nb.evaluate(to, now, true, lowerMax);
-        if (lowerMax && now.worstCos >= thresholdCos) return 0;
         const double h = nb.size();
         const double eps = 1e-4 * h;
         double stepLength = options.initialStep * h;
@@ -453,7 +459,10 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                     if (!hit.hit() || hit.patch != patchOf[ip]) continue;
                     x = hit.point;
                 }
-                nb.evaluate(x, trial, true, lowerMax);
+                // The tests on the angles first, from figures without the skewness and the
+                // tet quality (the same angles as the full figures): most trials fail them
+                // (every descent ends with a step all of whose halvings do).
+                nb.evaluate(x, trial, false, false);
                 if (lowerMax)
                 {
                     if (!(trial.worstCos > now.worstCos + 1e-9)) continue;
@@ -469,6 +478,7 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                 }
                 // The layers' side faces: no edge past max(its angle, allowed).
                 if (trial.worstEdgeCos < std::min(now.worstEdgeCos, allowedEdgeCos)) continue;
+                nb.evaluate(x, trial, true, lowerMax);
                 bool ok = true;
                 for (std::size_t i = 0; ok && i < trial.skewness.size(); ++i)
                     ok =
