@@ -10,6 +10,7 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "fitting/Orthogonaliser.hpp"
+#include "layers/SurfaceOrthogonaliser.hpp"
 #include "quality/MeshGeometry.hpp"
 
 namespace pm
@@ -175,7 +176,7 @@ bool asksForLayers(const Dictionary& bl)
     return false;
 }
 
-PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings& settings,
+PolyMesh insertBoundaryLayers(const PolyMesh& input, const BoundaryLayerSettings& settings,
                               BoundaryLayerStats* statsOut)
 {
     Timer timer;
@@ -186,9 +187,9 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
         stats.reason = why;
         stats.seconds = timer.seconds();
         if (statsOut) *statsOut = stats;
-        return mesh;
+        return input;
     };
-    const label nPatches = static_cast<label>(mesh.patches.size());
+    const label nPatches = static_cast<label>(input.patches.size());
     if (static_cast<label>(settings.patches.size()) != nPatches)
     {
         fatal("insertBoundaryLayers: settings for " + std::to_string(settings.patches.size()) +
@@ -198,6 +199,34 @@ PolyMesh insertBoundaryLayers(const PolyMesh& mesh, const BoundaryLayerSettings&
     for (const auto& p : settings.patches) nL = std::max(nL, p.nLayers);
     if (nL == 0) return giveUp("no patch asks for layers");
     stats.nLayers = nL;
+
+    // Every layer repeats the surface mesh's 2D non-orthogonality on its side faces (along
+    // feature edges, the stagger of the faces on the two sides): first the boundary points
+    // slide within the surface to lower it, then the layers grow from there.
+    PolyMesh slid;
+    if (settings.orthogonaliseSurface)
+    {
+        slid = input;
+        std::vector<char> layeredFace(input.nBoundaryFaces(), 0);
+        for (label p = 0; p < nPatches; ++p)
+        {
+            if (settings.patches[p].nLayers <= 0) continue;
+            const Patch& patch = input.patches[p];
+            for (label f = patch.start; f < patch.start + patch.size; ++f)
+                layeredFace[f - input.nInternalFaces()] = 1;
+        }
+        SurfaceOrthogonaliserSettings so;
+        so.maxSkewness = std::min(so.maxSkewness, settings.maxSkewness);
+        so.maxNonOrthogonality =
+            std::min(so.maxNonOrthogonality,
+                     std::min(settings.maxNonOrthogonality, settings.targetNonOrthogonality));
+        const SurfaceOrthogonaliserStats r = orthogonaliseLayerSurface(slid, layeredFace, so);
+        stats.nSurfaceMoved = r.nMoved;
+        stats.nSurfaceUndone = r.nUndone;
+        stats.surfaceNonOrthBefore = r.averageBefore;
+        stats.surfaceNonOrthAfter = r.averageAfter;
+    }
+    const PolyMesh& mesh = settings.orthogonaliseSurface ? slid : input;
 
     const label nP = mesh.nPoints();
     const label nC = mesh.nCells();
@@ -953,5 +982,12 @@ void printBoundaryLayerStats(const BoundaryLayerStats& s, std::ostream& os)
        << " checks failed, " << s.attempts << " rebuilds; " << s.nOrthogonalisedMoves
        << " point moves behind the layer for orthogonality (" << s.nOrthogonalisedUndone
        << " put back); " << s.seconds << " s\n";
+    if (s.nSurfaceMoved + s.nSurfaceUndone > 0)
+    {
+        os << "    surface mesh before the layers: " << s.nSurfaceMoved
+           << " points slid within the surface (" << s.nSurfaceUndone
+           << " put back), 2D non-orthogonality of the layered edges " << s.surfaceNonOrthBefore
+           << " -> " << s.surfaceNonOrthAfter << " (average)\n";
+    }
 }
 } // namespace pm

@@ -65,6 +65,9 @@ struct BoundaryLayerSettings
     double maxStackRatio = 1.4;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
+    // Slide the layered boundary points within the surface first, for a surface mesh whose
+    // edges are more orthogonal to their faces' centre lines (layers/SurfaceOrthogonaliser).
+    bool orthogonaliseSurface = true;
 
     bool any() const;
 };
@@ -98,6 +101,10 @@ struct BoundaryLayerStats
     int attempts = 0;                // topology rebuilds after dropping faces
     label nOrthogonalisedMoves = 0;  // point moves behind the layer (Orthogonaliser)
     label nOrthogonalisedUndone = 0; // points put back: a face got worse beyond the bound
+    label nSurfaceMoved = 0;         // boundary points slid within the surface first
+    label nSurfaceUndone = 0;        // of the slides, put back by the cells' checks
+    double surfaceNonOrthBefore = 0.0; // 2D average over the layered edges, degrees
+    double surfaceNonOrthAfter = 0.0;
     double seconds = 0.0;
 };
 
