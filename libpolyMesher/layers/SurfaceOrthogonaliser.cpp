@@ -35,6 +35,13 @@ struct FaceFigures
     std::vector<char> invalid;
 };
 
+Point closestOnSegment(const Point& p, const Point& a, const Point& b)
+{
+    const Vector ab = b - a;
+    const double t = std::clamp(ab.dot(p - a) / (ab.squaredNorm() + VSMALL), 0.0, 1.0);
+    return a + t * ab;
+}
+
 FaceFigures faceFigures(const PolyMesh& m, const CellFaceAddressing& cells)
 {
     std::vector<Point> fc, cc;
@@ -224,6 +231,7 @@ SurfaceOrthogonaliserStats orthogonaliseLayerSurface(PolyMesh& mesh,
         const label nEdges = pointEdgeStart[v + 1] - pointEdgeStart[v];
         if (nEdges == 0) continue;
         reach[v] = s.maxMoveFraction * length / nEdges;
+        const double tolerance = s.surfaceTolerance * length / nEdges;
         if (feat.empty())
         {
             bool flat = true;
@@ -235,6 +243,20 @@ SurfaceOrthogonaliserStats orthogonaliseLayerSurface(PolyMesh& mesh,
             axis1[v] = n.cross(ref).normalized();
             axis2[v] = n.cross(axis1[v]);
             mode[v] = Plane;
+            // The tangent plane leaves a curved surface by about k r^2 / 2 at a distance r:
+            // the curvature k from the neighbours' heights above the plane, and r held to
+            // keep that below surfaceTolerance of the edge length.
+            double curvature = 0.0;
+            for (label k = pointEdgeStart[v]; k < pointEdgeStart[v + 1]; ++k)
+            {
+                const BoundaryEdge& e = edges[pointEdges[k]];
+                const Vector d = mesh.points[e.a == v ? e.b : e.a] - mesh.points[v];
+                const double h = std::abs(d.dot(n));
+                const double r2 = (d - d.dot(n) * n).squaredNorm();
+                if (r2 > VSMALL) curvature = std::max(curvature, 2.0 * h / r2);
+            }
+            if (curvature > VSMALL)
+                reach[v] = std::min(reach[v], std::sqrt(2.0 * tolerance / curvature));
         }
         else if (feat.size() == 2)
         {
@@ -244,11 +266,28 @@ SurfaceOrthogonaliserStats orthogonaliseLayerSurface(PolyMesh& mesh,
             lineEnd1[v] = feat[0];
             lineEnd2[v] = feat[1];
             mode[v] = Line;
+            // On a chord of length l a distance r from its end, a curved line is about
+            // r l k / 2 away (k: the turn between the two edges over their mean length).
+            const double l1 = (mesh.points[feat[0]] - mesh.points[v]).norm();
+            const double l2 = (mesh.points[feat[1]] - mesh.points[v]).norm();
+            const double turn = std::acos(std::clamp(-t1.dot(t2), -1.0, 1.0));
+            const double curvature = 2.0 * turn / (l1 + l2 + VSMALL);
+            if (curvature > VSMALL)
+                reach[v] = std::min(reach[v], 2.0 * tolerance / (curvature * std::max(l1, l2)));
         }
         if (mode[v] != Fixed) movable.push_back(v);
     }
     stats.nMovable = static_cast<label>(movable.size());
     const std::vector<Point> original = mesh.points;
+    // A line point goes onto its feature line's two edges as they were (the fitted line);
+    // a plane point stays in its tangent plane.
+    auto onSurface = [&](label v, const Point& y)
+    {
+        if (mode[v] != Line) return y;
+        const Point a = closestOnSegment(y, original[v], original[lineEnd1[v]]);
+        const Point b = closestOnSegment(y, original[v], original[lineEnd2[v]]);
+        return (y - a).squaredNorm() <= (y - b).squaredNorm() ? a : b;
+    };
 
     // The cost of the edges of the faces around v with v at x.
     std::vector<label> localEdges;
@@ -306,8 +345,9 @@ SurfaceOrthogonaliserStats orthogonaliseLayerSurface(PolyMesh& mesh,
             if (c0 < 1e-6) continue;
             double best = c0;
             Point bestX = x;
-            auto tryAt = [&](const Point& y)
+            auto tryAt = [&](const Point& target)
             {
+                const Point y = onSurface(v, target);
                 if ((y - original[v]).norm() > reach[v]) return;
                 const double c = localCost(v, y);
                 if (c < best)
@@ -330,9 +370,8 @@ SurfaceOrthogonaliserStats orthogonaliseLayerSurface(PolyMesh& mesh,
             {
                 for (label q : {lineEnd1[v], lineEnd2[v]})
                 {
-                    // Along the chord to the neighbour on the line: the point stays on
-                    // the line as the fitting left it.
-                    const Vector u = mesh.points[q] - x;
+                    // Towards a neighbour on the line, onto the line as it was.
+                    const Vector u = original[q] - x;
                     for (double f : steps) tryAt(x + 0.25 * f * u);
                 }
             }

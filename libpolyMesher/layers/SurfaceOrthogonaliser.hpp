@@ -5,8 +5,8 @@
 // staggered: their centres apart along the edge. A point moves in its tangent plane where
 // its faces are flat (within a few degrees), along its feature line (on the chords to its
 // two neighbours on the line) where exactly one line passes it, and not at all elsewhere
-// (corners, points of unlayered faces). Moves are small (a fifth of the local edge length
-// at most), so the points stay on the surface to second order. The cells around the moved
+// (corners, points of unlayered faces). Moves are short (0.4 of the local edge length at
+// most, less where the surface curves: see surfaceTolerance). The cells around the moved
 // points are checked as checkMesh would (pyramids, non-orthogonality, skewness): a face
 // that comes out worse than before and beyond the bounds has its moved points put back.
 #pragma once
@@ -20,10 +20,14 @@ namespace pm
 {
 struct SurfaceOrthogonaliserSettings
 {
-    int nSweeps = 6;
+    int nSweeps = 12;
     // Largest distance a point may move from where it was, as a fraction of the mean length
-    // of its boundary edges (keeps it near the surface on curved walls and faceted STLs).
-    double maxMoveFraction = 0.2;
+    // of its boundary edges.
+    double maxMoveFraction = 0.4;
+    // How far from the surface a move may take a point, by the curvature that its
+    // neighbours show, as a fraction of the mean length of its edges (the fitting's
+    // fidelity bar is 0.05).
+    double surfaceTolerance = 0.005;
     // A face of the cells around a moved point may get worse only up to these bounds.
     double maxNonOrthogonality = 40.0;
     double maxSkewness = 2.5;
