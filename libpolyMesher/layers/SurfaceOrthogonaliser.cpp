@@ -334,11 +334,16 @@ SurfaceOrthogonaliserStats orthogonaliseLayerSurface(PolyMesh& mesh,
         return sum;
     };
     const double steps[] = {1.0, 0.5, 0.25, 0.125};
+    // A point is tried again only once a point its cost depends on has moved since its last
+    // try (the same outcome otherwise: no move), which saves most of the later sweeps.
+    std::vector<char> dirty(nP, 1);
     for (int sweep = 0; sweep < s.nSweeps; ++sweep)
     {
         label nMoves = 0;
         for (label v : movable)
         {
+            if (!dirty[v]) continue;
+            dirty[v] = 0;
             gatherEdges(v);
             const Point x = mesh.points[v];
             const double c0 = localCost(v, x);
@@ -380,8 +385,18 @@ SurfaceOrthogonaliserStats orthogonaliseLayerSurface(PolyMesh& mesh,
                 mesh.points[v] = bestX;
                 for (label k = pointFaceStart[v]; k < pointFaceStart[v + 1]; ++k)
                 {
+                    const label b = pointFaces[k];
                     Vector a;
-                    faceCentreAndArea(mesh, nI + pointFaces[k], centre[pointFaces[k]], a);
+                    faceCentreAndArea(mesh, nI + b, centre[b], a);
+                    // The costs that changed: of the edges of b, in the points of their faces.
+                    for (label j = faceEdgeStart[b]; j < faceEdgeStart[b + 1]; ++j)
+                    {
+                        const BoundaryEdge& e = edges[faceEdges[j]];
+                        for (label g : {e.fA, e.fB})
+                        {
+                            for (label w : mesh.face(nI + g)) dirty[w] = 1;
+                        }
+                    }
                 }
                 ++nMoves;
             }
