@@ -288,8 +288,10 @@ INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
 // Two shared cases with layers, meshed as given: the average non-orthogonality and the
 // layer coverage the boundary edge term of the fitting and the gentler stack thinning
 // brought (session 8: elbow 7.59 -> 7.32 at 77.79 -> 77.94 % coverage, sBend 6.28 -> 6.10
-// at 91.4 -> 93.7 %). The averages' bounds sit between before and after, so losing the
-// gain fails; the coverage bounds catch a real loss of layers, not a face or two.
+// at 91.4 -> 93.7 %) and the surface orthogonaliser before the layers (session 11: elbow
+// 7.43 -> 6.03 at 79.7 -> 86.5 %, sBend 6.06 -> 5.52 at 93.4 -> 93.5 %). The averages'
+// bounds sit between before and after, so losing the gain fails; the coverage bounds catch a
+// real loss of layers, not a face or two.
 struct LayeredBound
 {
     const char* name;
@@ -334,7 +336,7 @@ TEST_P(LayeredSharedCase, AverageNonOrthogonalityAndCoverage)
 }
 
 INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, LayeredSharedCase,
-                         ::testing::Values(LayeredBound{"elbow_90degree", 7.45, 0.77},
-                                           LayeredBound{"sBendOctree", 6.2, 0.92}),
+                         ::testing::Values(LayeredBound{"elbow_90degree", 6.5, 0.84},
+                                           LayeredBound{"sBendOctree", 5.8, 0.92}),
                          [](const ::testing::TestParamInfo<LayeredBound>& i)
                          { return std::string(i.param.name); });
