@@ -16,6 +16,15 @@ namespace pm
 {
 namespace
 {
+// The key of grid cell (i, j, k) of a spatial hash: 21 bits per index (the grid wraps
+// beyond 2 million cells a side, which only makes some cells share a list).
+std::uint64_t gridKey(long i, long j, long k)
+{
+    return (static_cast<std::uint64_t>(i & 0x1fffff) << 42) |
+           (static_cast<std::uint64_t>(j & 0x1fffff) << 21) |
+           static_cast<std::uint64_t>(k & 0x1fffff);
+}
+
 // Drops the curves every point of which lies within tol of an earlier curve kept: a part
 // duplicated in place (a dirty export's copy of a body) crosses a third part along the same
 // line twice, and two chains on one line would pull mesh points onto each other.
@@ -30,12 +39,6 @@ void dropCoincidentCurves(std::vector<IntersectionCurve>& curves, double tol)
     // Grid cells about two segments wide; a segment is listed in every cell its box meets.
     const double h = std::max(2.0 * total / static_cast<double>(n), 10.0 * tol);
     auto cellOf = [h](double x) { return static_cast<long>(std::floor(x / h)); };
-    auto cellKey = [](long i, long j, long k)
-    {
-        return (static_cast<std::uint64_t>(i & 0x1fffff) << 42) |
-               (static_cast<std::uint64_t>(j & 0x1fffff) << 21) |
-               static_cast<std::uint64_t>(k & 0x1fffff);
-    };
     std::vector<IntersectionCurve> kept;
     // (kept curve, segment) per cell.
     std::unordered_map<std::uint64_t, std::vector<std::pair<std::size_t, std::size_t>>> grid;
@@ -46,7 +49,7 @@ void dropCoincidentCurves(std::vector<IntersectionCurve>& curves, double tol)
             for (long j = cj - 1; j <= cj + 1; ++j)
                 for (long k = ck - 1; k <= ck + 1; ++k)
                 {
-                    const auto it = grid.find(cellKey(i, j, k));
+                    const auto it = grid.find(gridKey(i, j, k));
                     if (it == grid.end()) continue;
                     for (const auto& [c, g] : it->second)
                     {
@@ -72,7 +75,7 @@ void dropCoincidentCurves(std::vector<IntersectionCurve>& curves, double tol)
                      ++j)
                     for (long m = cellOf(std::min(a.z(), b.z()));
                          m <= cellOf(std::max(a.z(), b.z())); ++m)
-                        grid[cellKey(i, j, m)].emplace_back(ci, g);
+                        grid[gridKey(i, j, m)].emplace_back(ci, g);
         }
     }
     curves.swap(kept);
@@ -221,12 +224,6 @@ SurfaceIntersections surfaceIntersections(const TriSurface& s)
     // junctions), then round what is left (closed loops).
     const double cell = 4.0 * mergeTol;
     auto cellOf = [cell](double x) { return static_cast<long>(std::floor(x / cell)); };
-    auto cellKey = [](long i, long j, long k)
-    {
-        return (static_cast<std::uint64_t>(i & 0x1fffff) << 42) |
-               (static_cast<std::uint64_t>(j & 0x1fffff) << 21) |
-               static_cast<std::uint64_t>(k & 0x1fffff);
-    };
     std::unordered_map<std::uint64_t, std::vector<label>> nodesInCell;
     std::vector<Point> nodePoint;
     auto nodeOf = [&](const Point& p)
@@ -236,14 +233,14 @@ SurfaceIntersections surfaceIntersections(const TriSurface& s)
             for (long j = cj - 1; j <= cj + 1; ++j)
                 for (long k = ck - 1; k <= ck + 1; ++k)
                 {
-                    const auto it = nodesInCell.find(cellKey(i, j, k));
+                    const auto it = nodesInCell.find(gridKey(i, j, k));
                     if (it == nodesInCell.end()) continue;
                     for (label n : it->second)
                         if ((nodePoint[n] - p).norm() <= mergeTol) return n;
                 }
         nodePoint.push_back(p);
         const label n = static_cast<label>(nodePoint.size()) - 1;
-        nodesInCell[cellKey(ci, cj, ck)].push_back(n);
+        nodesInCell[gridKey(ci, cj, ck)].push_back(n);
         return n;
     };
     const label nSeg = static_cast<label>(segments.size());

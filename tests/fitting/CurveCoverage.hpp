@@ -9,9 +9,20 @@
 
 #include "fitting/FeatureChains.hpp"
 #include "fitting/MeshAddressing.hpp"
+#include "fitting/Projection.hpp"
 
 namespace pm::test
 {
+// The mean local size of the boundary points (boundaryPointSize): the scale of the
+// coverage tolerance.
+inline double meanBoundarySize(const PolyMesh& m, const MeshAddressing& addr)
+{
+    const std::vector<double> size = boundaryPointSize(m, addr);
+    double meanSize = 0.0;
+    for (label p : addr.boundaryPoints) meanSize += size[p];
+    return meanSize / std::max<std::size_t>(addr.boundaryPoints.size(), 1);
+}
+
 inline int uncoveredOnCurve(const PolyMesh& m, const MeshAddressing& addr, const FeatureCurve& c,
                             double tol, int nSamples = 40)
 {

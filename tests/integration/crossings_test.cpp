@@ -56,11 +56,7 @@ fs::path piercedCase(const std::string& name, const std::string& body,
 int uncoveredSamples(const PolyMesh& m, const FeatureCurve& curve)
 {
     const MeshAddressing addr(m);
-    const std::vector<double> size = boundaryPointSize(m, addr);
-    double meanSize = 0.0;
-    for (label p : addr.boundaryPoints) meanSize += size[p];
-    meanSize /= std::max<std::size_t>(addr.boundaryPoints.size(), 1);
-    return pm::test::uncoveredOnCurve(m, addr, curve, 1e-3 * meanSize);
+    return pm::test::uncoveredOnCurve(m, addr, curve, 1e-3 * pm::test::meanBoundarySize(m, addr));
 }
 
 // Samples of the crossing rectangle (x = 2, y in [-0.5, 0.5], z in [-0.4, 0.6]) not on mesh
@@ -69,10 +65,7 @@ int uncoveredOnRectangle(const fs::path& caseDir)
 {
     const PolyMesh m = readPolyMesh(caseDir / "constant" / "polyMesh");
     const MeshAddressing addr(m);
-    const std::vector<double> size = boundaryPointSize(m, addr);
-    double meanSize = 0.0;
-    for (label p : addr.boundaryPoints) meanSize += size[p];
-    meanSize /= std::max<std::size_t>(addr.boundaryPoints.size(), 1);
+    const double meanSize = pm::test::meanBoundarySize(m, addr);
     const Point corner[4] = {Point(2, -0.5, -0.4), Point(2, 0.5, -0.4), Point(2, 0.5, 0.6),
                              Point(2, -0.5, 0.6)};
     int uncovered = 0;

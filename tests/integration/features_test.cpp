@@ -62,10 +62,7 @@ CurveCoverage coverage(const fs::path& caseDir, const fs::path& surfaceFile, dou
 {
     const PolyMesh m = readPolyMesh(caseDir / "constant" / "polyMesh");
     const MeshAddressing addr(m);
-    const std::vector<double> size = boundaryPointSize(m, addr);
-    double meanSize = 0.0;
-    for (label p : addr.boundaryPoints) meanSize += size[p];
-    meanSize /= std::max<std::size_t>(addr.boundaryPoints.size(), 1);
+    const double meanSize = pm::test::meanBoundarySize(m, addr);
     const TriSurface s = readSurface(surfaceFile);
     FeatureEdgeOptions fo;
     fo.featureAngle = 45.0;
