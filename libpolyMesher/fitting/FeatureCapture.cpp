@@ -445,7 +445,8 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
 // the faces nearest to that triangle. nI: first boundary face; faceTriangle by boundary face.
 std::vector<char> crossingConcavity(const PolyMesh& mesh, const TriSurface& s,
                                     const std::vector<IntersectionCurve>& crossings,
-                                    const std::vector<label>& faceTriangle)
+                                    const std::vector<label>& faceTriangle,
+                                    const FittingGeometry& geom)
 {
     const label nI = mesh.nInternalFaces();
     const label nBF = static_cast<label>(faceTriangle.size());
@@ -464,27 +465,20 @@ std::vector<char> crossingConcavity(const PolyMesh& mesh, const TriSurface& s,
         const auto it = std::lower_bound(tris.begin(), tris.end(), t);
         return it != tris.end() && *it == t ? static_cast<label>(it - tris.begin()) : noLabel;
     };
-    auto normal = [&](label t)
-    {
-        const auto& tr = s.triangles[t];
-        return Vector((s.points[tr[1]] - s.points[tr[0]]).cross(s.points[tr[2]] - s.points[tr[0]]));
-    };
     std::vector<double> outward(tris.size(), 0.0); // > 0: the normal points out of the mesh
-    std::vector<std::pair<label, Point>> near;     // (boundary face, centre)
+    std::vector<label> near;                       // boundary faces next to a crossing
     for (label b = 0; b < nBF; ++b)
     {
         const label k = faceTriangle[b] == noLabel ? noLabel : slotOf(faceTriangle[b]);
         if (k == noLabel) continue;
-        Point cf;
-        Vector sa;
-        faceCentreAndArea(mesh.points, mesh.face(nI + b), cf, sa);
-        const double o = sa.dot(normal(faceTriangle[b]));
+        const double o = geom.faceAreas[nI + b].dot(s.areaNormal(faceTriangle[b]));
         outward[k] += o > 0 ? 1.0 : (o < 0 ? -1.0 : 0.0);
-        near.emplace_back(b, cf);
+        near.push_back(b);
     }
     std::vector<double> vote(crossings.size(), 0.0);
-    for (const auto& [b, cf] : near)
+    for (const label b : near)
     {
+        const Point& cf = geom.faceCentre(nI + b);
         const label t = faceTriangle[b];
         // The segment of t nearest the face: its partner triangle's plane is the other side.
         auto range = std::equal_range(
@@ -508,7 +502,7 @@ std::vector<char> crossingConcavity(const PolyMesh& mesh, const TriSurface& s,
         }
         const label k = partner == noLabel ? noLabel : slotOf(partner);
         if (k == noLabel || outward[k] == 0.0) continue;
-        const double side = (cf - onCurve).dot(normal(partner)) * outward[k];
+        const double side = (cf - onCurve).dot(s.areaNormal(partner)) * outward[k];
         vote[bestCurve] += side > 0 ? 1.0 : (side < 0 ? -1.0 : 0.0);
     }
     std::vector<char> concave(crossings.size(), 0);
@@ -557,10 +551,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     tbb::parallel_for(label(0), nBF,
                       [&](label b)
                       {
-                          Point cf;
-                          Vector sa;
-                          faceCentreAndArea(mesh.points, mesh.face(nI + b), cf, sa);
-                          const NearestHit hit = surface.nearest(cf);
+                          const NearestHit hit = surface.nearest(geom.faceCentre(nI + b));
                           faceRegion[b] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
                           faceTriangle[b] = hit.triangle;
                       });
@@ -569,7 +560,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     {
         const std::size_t firstCrossingNode = fc.nodes.size();
         appendCrossingCurves(fc, crossings.curves,
-                             crossingConcavity(mesh, s, crossings.curves, faceTriangle));
+                             crossingConcavity(mesh, s, crossings.curves, faceTriangle, geom));
         // The feature curves that pierce another part end at the crossing there.
         firstCrossingCurve =
             cutCurvesAtNodes(fc, firstCrossingCurve, firstCrossingNode, 1e-8 * s.bounds().mag());

@@ -245,15 +245,13 @@ std::size_t cutCurvesAtNodes(FeatureCurves& fc, std::size_t nCurves, std::size_t
         FeatureCurve& curve = fc.curves[c];
         BoundBox box;
         for (const Point& p : curve.points) box.add(p);
+        box = box.inflated(tol);
         // (arc length, node) of the nodes on the curve, in order along it.
         std::vector<std::pair<double, label>> at;
         for (std::size_t n = firstNode; n < fc.nodes.size(); ++n)
         {
             const Point& x = fc.nodes[n];
-            bool inBox = true;
-            for (int k = 0; k < 3; ++k)
-                inBox = inBox && x[k] >= box.min[k] - tol && x[k] <= box.max[k] + tol;
-            if (!inBox) continue;
+            if (!box.contains(x)) continue;
             double d;
             const double sx = curve.nearestParameter(x, d);
             if (d > tol || sx <= tol || sx >= curve.length() - tol) continue;
