@@ -63,7 +63,7 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
                BoundaryFitterResult& res)
 {
     Timer t;
-    const MeshAddressing addr(mesh, boundaryEnd);
+    MeshAddressing addr(mesh, boundaryEnd); // rebuilt where the feature capture edits faces
     info() << "    addressing: " << addr.boundaryPoints.size() << " boundary points\n";
     // Kept up to date with mesh.points by every step below.
     FittingGeometry geom(mesh, addr);
@@ -280,6 +280,19 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         // The band's points and the journal go before the full mesh's faces are remade.
         std::vector<Point>().swap(band->mesh.points);
         band->restoreFaces(mesh);
+        for (EdgeMerge m : res.features.merges)
+        {
+            auto toFull = [&](label& p) { p = band->fullPoint[p]; };
+            toFull(m.kept);
+            toFull(m.removed);
+            for (auto* edits : {&m.before, &m.after})
+                for (FaceEdit& e : *edits)
+                {
+                    e.face = noLabel; // the band's numbering
+                    for (label& v : e.vertices) toFull(v);
+                }
+            res.merges.push_back(std::move(m));
+        }
         band.reset();
     }
     else
@@ -291,7 +304,10 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
             mesh, -1, std::vector<char>(mesh.nPoints(), 0), surface, options, templ,
             [](const std::string& line) { return line; }, res);
         res.nBandCells = mesh.nCells();
+        res.merges = res.features.merges;
     }
+    // The points merged away at reflex nodes are used by no face now.
+    if (!res.merges.empty()) res.removedPoints = removeUnusedPoints(mesh);
 
     Timer t;
     if (options.assignPatches)

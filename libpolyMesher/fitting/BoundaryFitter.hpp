@@ -75,6 +75,12 @@ struct BoundaryFitterResult
     FeatureCaptureResult features;
     label nReleasedBoundaryPoints = 0; // by the untangler and the quality guard
     QualityGuardResult guard;
+    // Topology edits: the edge merges at reflex nodes (in the full mesh's point numbering
+    // before the merged points were dropped; features.merges holds them in the fitted
+    // mesh's), and the points dropped after them. The template journal stays in the old
+    // numbering: reinsertPoints, then undoEdgeMerges, give the template's topology back.
+    std::vector<EdgeMerge> merges;
+    PointRemoval removedPoints;
 };
 
 // Fits mesh to the surface. renameDict: the meshDict's renameBoundary (may be null).

@@ -88,7 +88,7 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
     return sf;
 }
 
-FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
+FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options)
 {
@@ -511,7 +511,7 @@ std::vector<char> crossingConcavity(const PolyMesh& mesh, const TriSurface& s,
 }
 } // namespace
 
-FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
+FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options, FittingGeometry& geom)
 {
@@ -583,7 +583,24 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
                           }
                           pointRegions[p] = n;
                       });
-    const MeshFeatureChains mc = findMeshChains(mesh, addr, fc, cellSize, pointRegions, co);
+    MeshFeatureChains mc = findMeshChains(mesh, addr, fc, cellSize, pointRegions, co);
+    std::vector<std::pair<label, Point>> splitTargets;
+    if (options.openReflexNodes)
+    {
+        ReflexNodeResult rn =
+            openReflexNodes(mesh, addr, s, sf.triangleRegion, fc, mc, fixed, options.reflex, geom);
+        splitTargets = std::move(rn.splitTargets);
+        res.nReflexNodes = rn.nReflexNodes;
+        res.nOpenedNodes = rn.nOpened;
+        res.merges = std::move(rn.merges);
+        if (rn.nOpened > 0)
+        {
+            // The per-point and per-face figures above stay valid: no point or face is
+            // renumbered, the merged points are just no longer used.
+            addr.rebuild(mesh);
+            geom.build(mesh, addr);
+        }
+    }
     res.nChains = mc.nCapturedCurves;
     for (std::size_t c = firstCrossingCurve; c < fc.curves.size(); ++c)
         res.nCrossingChains += !mc.chains[c].empty();
@@ -594,7 +611,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     // The targets as (point, target) in the order they are set, not a copy of every
     // point: a later one for the same point replaces an earlier one.
     std::vector<std::pair<label, Point>> targets;
-    std::vector<char> role(nP, 0); // 1 edge point, 2 corner (node) point
+    std::vector<char> role(nP, 0); // 1 edge point, 2 corner (node) point, 3 sector split
     for (label n = 0; n < static_cast<label>(fc.nodes.size()); ++n)
     {
         const label p = mc.nodePoint[n];
@@ -614,6 +631,15 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
             role[chain[i]] = 1;
         }
     }
+    // The points splitting the reflex sectors at the opened nodes go onto their bisectors.
+    for (const auto& [b, x] : splitTargets)
+    {
+        if (fixed[b] || role[b]) continue;
+        const NearestHit hit = surface.nearest(x);
+        if (!hit.hit()) continue;
+        targets.emplace_back(b, hit.point);
+        role[b] = 3;
+    }
     // By point, the last one set last among those of a point.
     std::stable_sort(targets.begin(), targets.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -621,7 +647,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
     for (label p : addr.boundaryPoints)
     {
         if (role[p] == 2) corners.push_back(p);
-        if (role[p] == 1) edgePoints.push_back(p);
+        if (role[p] == 1 || role[p] == 3) edgePoints.push_back(p);
     }
     // The regions on the mesh: the boundary faces joined across edges that are not on a
     // chain, each part taking the region most of its faces are nearest to.
@@ -753,7 +779,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
         fixed[p] = 1;
         if (role[p] == 2)
             ++res.nCornerPoints;
-        else
+        else if (role[p] == 1)
             ++res.nEdgePoints;
     }
     res.nRejected = oe.nGaveUp;
@@ -818,6 +844,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
            << " points around them off their surface region put back on it";
     if (mc.nShortCurves > 0)
         info() << "; " << mc.nShortCurves << " curves shorter than the cell size not followed";
+    if (res.nReflexNodes > 0)
+        info() << "; " << res.nReflexNodes << " nodes where a region is reflex had one face of it, "
+               << res.nOpenedNodes << " of them given a second by merging an edge";
     if (res.nCrossingCurves > 0)
         info() << "; of the curves, " << fc.curves.size() - firstCrossingCurve << " pieces of "
                << res.nCrossingCurves << " curves where the surface crosses itself ("

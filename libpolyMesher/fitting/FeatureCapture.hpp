@@ -19,10 +19,11 @@
 // regions. Captured points are marked fixed for the later smoothing. Concave edges are reachable
 // because the template's cells in the solid's corner are peeled before the dual is made
 // (workflow/ConcaveCornerPeel); otherwise the boundary stays a cell beyond the edge and pulling it
-// back folds those cells. Weak: the last cells next to the nodes where a concave edge meets convex
-// ones (the one boundary face of a region there wraps round the region's reflex corner, and
-// snapping it would invert its cell: the cell would have to be a slab, as a prism of a sheet
-// inserted along the boundary would be), and a few next to box corners.
+// back folds those cells. Where a concave edge meets convex ones, the one boundary face of the
+// reflex region at the node would wrap round the node (snapping it inverts its cell): the node
+// point is first merged with a chain neighbour so it has two faces there (ReflexNodes), and the
+// point at the end of its new edge goes onto the sector's bisector. Weak: a node where that merge
+// is refused (an internal triangle on the edge), and a few points next to box corners.
 #pragma once
 
 #include <vector>
@@ -31,6 +32,7 @@
 #include "fitting/MeshAddressing.hpp"
 #include "fitting/NearestSurface.hpp"
 #include "fitting/QualityGuard.hpp"
+#include "fitting/ReflexNodes.hpp"
 #include "fitting/SafeMove.hpp"
 
 namespace pm
@@ -64,6 +66,10 @@ struct FeatureCaptureOptions
     // through the far-field box): the mesh boundary has a crease there that no surface
     // edge marks (surface/SurfaceIntersections).
     bool followCrossings = true;
+    // Give the node points where a region is reflex (a concave edge meeting convex ones) a
+    // second face in that region, by merging them with a chain neighbour (ReflexNodes).
+    bool openReflexNodes = true;
+    ReflexNodeOptions reflex;
 };
 
 struct FeatureCaptureResult
@@ -84,13 +90,18 @@ struct FeatureCaptureResult
     Point worstGaveUp = Point::Zero(); // the point farthest from its place among those
     double worstGaveUpDistance = 0.0;
     double worstGaveUpRelative = 0.0; // over the local cell size
+    label nReflexNodes = 0;           // node points whose reflex region had one face there
+    label nOpenedNodes = 0;           // of them given a second face (by an edge merge)
+    std::vector<EdgeMerge> merges;    // those merges, in the mesh's numbering then
 };
 
-FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
+// Where reflex nodes are opened, the mesh's faces change (points merged away stay, unused)
+// and addr is built again.
+FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options = {});
 // The same with a geometry up to date with mesh.points, kept up to date.
-FeatureCaptureResult captureFeatures(PolyMesh& mesh, const MeshAddressing& addr,
+FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options, FittingGeometry& geom);
 

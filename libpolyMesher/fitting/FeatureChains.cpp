@@ -89,6 +89,7 @@ FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<l
         auto it = nodeOf.find(sp);
         if (it != nodeOf.end()) return it->second;
         fc.nodes.push_back(s.points[sp]);
+        fc.nodeSurfacePoint.push_back(sp);
         const label n = static_cast<label>(fc.nodes.size()) - 1;
         nodeOf[sp] = n;
         return n;

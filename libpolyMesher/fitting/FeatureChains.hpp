@@ -41,6 +41,9 @@ struct FeatureCurve
 struct FeatureCurves
 {
     std::vector<Point> nodes;
+    // The surface point each node sits on; the nodes past its end (those of the crossing
+    // curves) sit on none.
+    std::vector<label> nodeSurfacePoint;
     std::vector<FeatureCurve> curves;
     label nConcave = 0;
 };

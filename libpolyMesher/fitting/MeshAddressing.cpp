@@ -46,6 +46,24 @@ void buildCsr(label nRows, const ForEachPair& forEachPair, CsrList& out)
 
 MeshAddressing::MeshAddressing(const PolyMesh& mesh, label fittedEnd)
 {
+    build(mesh, fittedEnd);
+}
+
+void MeshAddressing::rebuild(const PolyMesh& mesh)
+{
+    const label end = boundaryEnd;
+    cellFaces = CsrList{};
+    pointCells = CsrList{};
+    pointPoints = PointNeighbours{};
+    pointBoundaryFaces = SparseCsrList{};
+    boundaryPointPoints = SparseCsrList{};
+    isBoundaryPoint.clear();
+    boundaryPoints.clear();
+    build(mesh, end);
+}
+
+void MeshAddressing::build(const PolyMesh& mesh, label fittedEnd)
+{
     mesh.cellFaces(cellFaces.offsets, cellFaces.list);
     const label nP = mesh.nPoints();
     const label nF = mesh.nFaces();

@@ -114,10 +114,15 @@ struct MeshAddressing
 
     // boundaryEnd < 0: every boundary face of the mesh is fitted.
     explicit MeshAddressing(const PolyMesh& mesh, label boundaryEnd = -1);
+    // Built again from mesh after an edit of its faces (ReflexNodes), same boundaryEnd.
+    void rebuild(const PolyMesh& mesh);
     // Index of p in boundaryPoints, noLabel if p is not a boundary point.
     label boundarySlot(label p) const { return pointBoundaryFaces.slot(p); }
     // pointPoints refers to the members above.
     MeshAddressing(const MeshAddressing&) = delete;
     MeshAddressing& operator=(const MeshAddressing&) = delete;
+
+private:
+    void build(const PolyMesh& mesh, label fittedEnd);
 };
 } // namespace pm

@@ -88,9 +88,14 @@ struct MorphedTemplate
     {
     }
 
-    // Puts the template back into mesh, the fitted version of it.
-    void restore(PolyMesh& mesh)
+    // Puts the template back into mesh, the fitted version of it (fit: what the fitting
+    // changed of its topology, undone first).
+    void restore(PolyMesh& mesh, const BoundaryFitterResult& fit)
     {
+        reinsertPoints(mesh, fit.removedPoints);
+        if (!undoEdgeMerges(mesh, fit.merges))
+            fatal("runMeshWorkflow: a face the boundary fitting merged at a reflex node is not "
+                  "in the fitted mesh; the morphed template cannot be restored");
         if (mesh.nPoints() != static_cast<label>(points.recorded.size()) ||
             mesh.nInternalFaces() != nInternalFaces ||
             mesh.faceOffsets[nInternalFaces] != nInternalVertices)
@@ -245,7 +250,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         MorphedTemplate morphed(mesh);
         fitOptions.templateJournal = &morphed.points;
         const Dictionary* renameDict = meshDict.findDict("renameBoundary");
-        fitBoundary(mesh, nearest, fitOptions, renameDict);
+        const BoundaryFitterResult fitResult = fitBoundary(mesh, nearest, fitOptions, renameDict);
         MeshVerdict fitted = meshVerdict(mesh);
         if (!fitted.ok())
         {
@@ -254,7 +259,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
             warning("boundary fitting left a mesh that fails checkMesh (" + failed.substr(1) +
                     "; max skewness " + std::to_string(fitted.maxSkewness) +
                     "): keeping the unfitted, morphed template instead");
-            morphed.restore(mesh);
+            morphed.restore(mesh, fitResult);
             if (renameDict) renameBoundary(mesh, *renameDict);
             if (summary) summary->fittingRejected = true;
             fitted = meshVerdict(mesh);

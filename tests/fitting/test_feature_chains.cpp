@@ -130,7 +130,7 @@ TEST(FeatureCapture, RotatedBlockCaptureAloneFollowsEveryEdge)
     for (Point& p : m.points) p = rot * p;
     const TriSurface box = test::boxSurface(4, 1.0, false);
     BruteForceNearest nearest(box);
-    const MeshAddressing addr(m);
+    MeshAddressing addr(m);
     FittingGeometry geom(m, addr);
     projectBoundary(m, addr, nearest, {}, ProjectionOptions{}, geom);
     std::vector<char> fixed(m.nPoints(), 0);

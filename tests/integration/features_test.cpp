@@ -233,14 +233,13 @@ TEST(FeatureCaptureWorkflow, CutCubeIsValidOnTheSurfaceAndThreadIndependent)
 
 // What is met today: all 21 curves have chains, the 8 box corners and the node (0 0 0) are mesh
 // points (the corner (-1 -1 1) and that node were not before the last moves below), and at most
-// 3 % of the samples along the convex curves are not on mesh edges (18 of 702; 34 before the points
-// still held back moved one at a time at the end of the capture, 61 before the chain points slid
-// along their curves; 17 with the capture's step bound at 65 degrees instead of 60, which costs the
-// other shared cases up to 7 degrees of final non-orthogonality): the gaps are next to the nodes
-// where a concave curve meets convex ones, (0 -1 0), (0 0 1) and (1 0 0), whose node points stay
-// 0.25, 0.4 and 0.045 cells from the node (moved there, even alone, they invert or flatten a cell:
-// the one boundary face there wraps round the region's reflex corner), and next to the box corner
-// (-1 -1 1), where the chain point after the corner towards (0 -1 1) would invert its cells.
+// At most 1.5 % of the samples along the convex curves are not on mesh edges (10 of 702; 18
+// before the reflex nodes were opened, 34 before the points still held back moved one at a time
+// at the end of the capture, 61 before the chain points slid along their curves): the gaps are
+// next to the node (0 0 1), where a concave curve meets two convex ones and the node point keeps
+// its single face of the top (the merge that would give it a second is refused: an internal
+// triangle holds the edge), next to the box corner (-1 -1 1), where the chain point after the
+// corner towards (0 -1 1) would invert its cells, and on two curves of the box's x = 1 face.
 TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -252,16 +251,22 @@ TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
         coverage(one.caseDir, sharedDir / "cases" / "cutCubeOctree" / "geom1.stl", 1e-3);
     EXPECT_EQ(cc.nConvex, 18);
     EXPECT_EQ(cc.nConcave, 3);
-    EXPECT_LE(cc.uncoveredConvex, 0.03 * 39 * cc.nConvex);
+    EXPECT_LE(cc.uncoveredConvex, 0.015 * 39 * cc.nConvex);
+    // Of the three nodes where a concave curve meets convex ones, (1 0 0) and (0 -1 0).
+    EXPECT_NE(one.log.find("3 nodes where a region is reflex had one face of it, 2 of them given "
+                           "a second"),
+              std::string::npos)
+        << one.log;
     std::cout << "    cut cube: " << cc.nConvex << " convex curves, " << cc.nConcave
               << " concave; uncovered samples " << cc.uncoveredConvex << " convex, "
               << cc.uncoveredConcave << " concave (of 39 per curve)\n";
 }
 
 // The concave edges: with the template's cells in the solid's corner peeled
-// (workflow/ConcaveCornerPeel), at least nine tenths of their samples are on mesh edges
-// (11 of 117 missed, next to their ends; 20 before the held-back points moved one at a time,
-// 91 before that peel, and 28 with the small-face turn priced along concave curves too).
+// (workflow/ConcaveCornerPeel) and the reflex nodes at their far ends opened, at most one
+// in twenty of their samples is off mesh edges (4 of 117 missed, next to their ends; 11 before
+// the reflex nodes were opened, 20 before the held-back points moved one at a time, 91 before
+// that peel, and 28 with the small-face turn priced along concave curves too).
 TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -270,15 +275,14 @@ TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
     const CurveCoverage cc =
         coverage(one.caseDir, sharedDir / "cases" / "cutCubeOctree" / "geom1.stl", 1e-3);
     EXPECT_EQ(cc.nConcave, 3);
-    EXPECT_LE(cc.uncoveredConcave, 0.1 * 39 * cc.nConcave);
+    EXPECT_LE(cc.uncoveredConcave, 0.05 * 39 * cc.nConcave);
 }
 
-// Issue 6's bar (every sharp edge followed). Not met yet (see the two tests above): at
-// (0 -1 0), (0 0 1) and (1 0 0) a single template cell's boundary face covers the node (the
-// corner cell at the end of the concave edge), and every boundary point of the dual joins three
-// faces, so the face of the region with the reflex corner must span 270 degrees at the node
-// point: its cell must then be a slab, wider along the surface than deep, which the template's
-// cells there are not (a sheet of prisms along those faces would be: issue 6's sheet insertion).
+// Issue 6's bar (every sharp edge followed). Not met yet (see the two tests above): at (0 0 1)
+// the node point still has one face of the top, which spans 270 degrees there (every boundary
+// point of the dual joins three faces; fitting/ReflexNodes gives the node point a fourth by
+// merging it with its chain neighbour, refused there because an internal triangle holds that
+// edge), and the box corner (-1 -1 1) keeps a gap of its own.
 TEST(FeatureCaptureWorkflow, DISABLED_CutCubeEveryEdgeIsFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");

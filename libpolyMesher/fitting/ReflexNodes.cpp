@@ -1,0 +1,232 @@
+#include "fitting/ReflexNodes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace pm
+{
+namespace
+{
+// A chain that ends at a node point: its curve, and the chain's next point from there.
+struct ChainEnd
+{
+    std::size_t curve = 0;
+    bool atStart = true;
+    label next = noLabel;      // the chain's second point from the node
+    Point curveNext;           // the curve's second point from the node (a surface point)
+    std::size_t chainSize = 0; // points in the chain
+};
+
+// The two neighbours of p in face f (p must be in it).
+std::pair<label, label> neighboursIn(std::span<const label> f, label p)
+{
+    const std::size_t n = f.size();
+    for (std::size_t i = 0; i < n; ++i)
+        if (f[i] == p) return {f[(i + n - 1) % n], f[(i + 1) % n]};
+    return {noLabel, noLabel};
+}
+
+// The neighbour of a in face f other than p.
+label otherNeighbour(std::span<const label> f, label a, label p)
+{
+    const auto [before, after] = neighboursIn(f, a);
+    return before == p ? after : before;
+}
+} // namespace
+
+ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, const TriSurface& s,
+                                 const std::vector<label>& triangleRegion, const FeatureCurves& fc,
+                                 MeshFeatureChains& mc, const std::vector<char>& fixed,
+                                 const ReflexNodeOptions& options, FittingGeometry& geom)
+{
+    ReflexNodeResult res;
+    const label nNodes = std::min<label>(static_cast<label>(fc.nodeSurfacePoint.size()),
+                                         static_cast<label>(mc.nodePoint.size()));
+    // The surface triangles round each meshed node's surface point.
+    std::map<label, std::vector<label>> trianglesAt; // surface point -> triangles
+    for (label n = 0; n < nNodes; ++n)
+        if (mc.nodePoint[n] != noLabel) trianglesAt[fc.nodeSurfacePoint[n]];
+    if (trianglesAt.empty()) return res;
+    for (label t = 0; t < s.nTriangles(); ++t)
+        for (label v : s.triangles[t])
+        {
+            const auto it = trianglesAt.find(v);
+            if (it != trianglesAt.end()) it->second.push_back(t);
+        }
+    // Cells a merge changed: a later node next to them would read stale addressing.
+    std::vector<char> touched(mesh.nCells(), 0);
+    const double reflex = options.minReflexAngle * M_PI / 180.0;
+
+    for (label n = 0; n < nNodes; ++n)
+    {
+        const label p = mc.nodePoint[n];
+        if (p == noLabel || fixed[p]) continue;
+        const label v = fc.nodeSurfacePoint[n];
+        const std::vector<label>& tris = trianglesAt[v];
+        // Each region's angle round the node.
+        std::map<label, double> angle;
+        for (label t : tris)
+        {
+            const auto& tr = s.triangles[t];
+            const int k = tr[0] == v ? 0 : (tr[1] == v ? 1 : 2);
+            const Vector e1 = s.points[tr[(k + 1) % 3]] - s.points[v];
+            const Vector e2 = s.points[tr[(k + 2) % 3]] - s.points[v];
+            const double l = e1.norm() * e2.norm();
+            if (l <= 0.0) continue;
+            angle[triangleRegion[t]] += std::acos(std::clamp(e1.dot(e2) / l, -1.0, 1.0));
+        }
+        std::vector<ChainEnd> ends;
+        for (std::size_t c = 0; c < mc.chains.size(); ++c)
+        {
+            const std::vector<label>& chain = mc.chains[c];
+            const FeatureCurve& curve = fc.curves[c];
+            if (chain.size() < 2 || curve.points.size() < 2) continue;
+            if (curve.startNode == n && chain.front() == p)
+                ends.push_back({c, true, chain[1], curve.points[1], chain.size()});
+            if (curve.endNode == n && chain.back() == p)
+                ends.push_back({c, false, chain[chain.size() - 2],
+                                curve.points[curve.points.size() - 2], chain.size()});
+        }
+        for (const auto& [region, a] : angle)
+        {
+            if (a < reflex) continue;
+            // The two curves bordering the region at the node: their first edge is an edge
+            // of one of its triangles there.
+            std::vector<const ChainEnd*> border;
+            for (const ChainEnd& e : ends)
+            {
+                bool borders = false;
+                for (label t : tris)
+                {
+                    if (triangleRegion[t] != region) continue;
+                    for (label w : s.triangles[t])
+                        borders = borders || (w != v && s.points[w] == e.curveNext);
+                }
+                if (borders) border.push_back(&e);
+            }
+            if (border.size() != 2) continue;
+            // The face of the node point between those two chains: the region's only face
+            // there, wrapping round the node.
+            const label a1 = border[0]->next, a2 = border[1]->next;
+            label wrap = noLabel;
+            for (label f : addr.pointBoundaryFaces[p])
+            {
+                const auto [x, y] = neighboursIn(mesh.face(f), p);
+                if ((x == a1 && y == a2) || (x == a2 && y == a1)) wrap = f;
+            }
+            if (wrap == noLabel) continue;
+            ++res.nReflexNodes;
+            // Merge the node point with one of the two next points whose third boundary
+            // face lies in the region: the face across its edge (not a chain edge) that
+            // the wrapping face holds.
+            for (const ChainEnd* e : border)
+            {
+                const label a = e->next;
+                if (e->chainSize < 3 || fixed[a]) continue;
+                if (addr.pointBoundaryFaces[a].size() != 3) continue;
+                std::vector<label>& chain = mc.chains[e->curve];
+                const label afterA = e->atStart ? chain[2] : chain[chain.size() - 3];
+                // b: a's neighbour in the wrapping face, joined to the node point after.
+                const label b = otherNeighbour(mesh.face(wrap), a, p);
+                if (b == afterA) continue; // that face's edge at a is the chain's
+                std::vector<label> cells;
+                for (label q : {p, a})
+                    for (label c : addr.pointCells[q]) cells.push_back(c);
+                std::sort(cells.begin(), cells.end());
+                cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+                if (std::any_of(cells.begin(), cells.end(), [&](label c) { return touched[c]; }))
+                    continue;
+                std::vector<label> faces;
+                std::vector<double> qualityBefore;
+                for (label c : cells)
+                {
+                    for (label f : addr.cellFaces[c]) faces.push_back(f);
+                    qualityBefore.push_back(cellShape(mesh, addr, mesh.points, c).tetQuality);
+                }
+                const Point from = mesh.points[p];
+                std::optional<std::vector<FaceEdit>> before = mergeEdgePoints(mesh, faces, p, a);
+                if (!before) continue;
+                // Where the merged point goes: where the node point was, half way, or
+                // where the other point was, whichever keeps the cells valid first.
+                bool valid = false;
+                for (const Point& x : {from, Point(0.5 * (from + mesh.points[a])), mesh.points[a]})
+                {
+                    mesh.points[p] = x;
+                    valid = true;
+                    for (std::size_t i = 0; i < cells.size() && valid; ++i)
+                    {
+                        const double q = cellShape(mesh, addr, mesh.points, cells[i]).tetQuality;
+                        valid = q >= std::min(options.minTetQuality, qualityBefore[i]) && q > 0.0;
+                    }
+                    if (valid) break;
+                }
+                const Point to = mesh.points[p];
+                mesh.points[p] = from;
+                if (!valid)
+                {
+                    replaceFaces(mesh, *before);
+                    continue;
+                }
+                if (to != from)
+                {
+                    geom.recordStart(p, from);
+                    mesh.points[p] = to;
+                }
+                EdgeMerge m{p, a, std::move(*before), {}};
+                for (const FaceEdit& fe : m.before)
+                {
+                    const auto fv = mesh.face(fe.face);
+                    m.after.push_back({fe.face, std::vector<label>(fv.begin(), fv.end())});
+                }
+                res.merges.push_back(std::move(m));
+                // The node point's new edge (to b) goes along the bisector of the region's
+                // sector, away from both bordering curves, in the region's tangent plane.
+                Vector normal = Vector::Zero();
+                for (label t : tris)
+                    if (triangleRegion[t] == region) normal += s.areaNormal(t);
+                const Point& node = fc.nodes[n];
+                Vector bisector = -((border[0]->curveNext - node).normalized() +
+                                    (border[1]->curveNext - node).normalized());
+                if (normal.norm() > 0.0) normal.normalize();
+                bisector -= bisector.dot(normal) * normal;
+                if (bisector.norm() > 1e-6)
+                {
+                    const double reach = (mesh.points[b] - mesh.points[p]).norm();
+                    res.splitTargets.emplace_back(b, node + reach * bisector.normalized());
+                }
+                for (label c : cells) touched[c] = 1;
+                if (e->atStart)
+                    chain.erase(chain.begin() + 1);
+                else
+                    chain.erase(chain.end() - 2);
+                ++res.nOpened;
+                break;
+            }
+        }
+    }
+    return res;
+}
+
+bool undoEdgeMerges(PolyMesh& mesh, const std::vector<EdgeMerge>& merges)
+{
+    for (auto m = merges.rbegin(); m != merges.rend(); ++m)
+    {
+        std::vector<FaceEdit> back;
+        for (std::size_t i = 0; i < m->after.size(); ++i)
+        {
+            const std::vector<label>& now = m->after[i].vertices;
+            label found = noLabel;
+            for (label f = 0; f < mesh.nFaces() && found == noLabel; ++f)
+            {
+                const auto fv = mesh.face(f);
+                if (std::equal(fv.begin(), fv.end(), now.begin(), now.end())) found = f;
+            }
+            if (found == noLabel) return false;
+            back.push_back({found, m->before[i].vertices});
+        }
+        replaceFaces(mesh, back);
+    }
+    return true;
+}
+} // namespace pm

@@ -1,0 +1,52 @@
+// MeshEdit: topology edits of a PolyMesh that keep every cell a closed polyhedron:
+// merging the two points of an edge (the faces that held both lose a corner, the others
+// take the kept point in place of the removed one), and dropping the points no face
+// uses any more. Each merge returns what it changed, so it can be undone.
+#pragma once
+
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "mesh/PolyMesh.hpp"
+
+namespace pm
+{
+// A face's vertex list before an edit.
+struct FaceEdit
+{
+    label face = noLabel;
+    std::vector<label> vertices;
+};
+
+// Merges point `removed` into point `kept` (the two ends of an edge of the mesh), given
+// candidateFaces: a superset of the faces that hold either point (any order, repeats
+// allowed). Refused (nullopt, mesh untouched) where the merge would not leave a valid
+// polyhedral mesh: a face holding both points but not as an edge, a face left with fewer
+// than three corners, the two points joined to a common third point (two edges would
+// become one, shared by too many faces), or a cell holding both points away from their
+// edge (it would be pinched). Otherwise the faces before the merge; `removed` is then
+// used by no face (removeUnusedPoints drops it).
+std::optional<std::vector<FaceEdit>>
+mergeEdgePoints(PolyMesh& mesh, std::span<const label> candidateFaces, label kept, label removed);
+
+// Sets the faces listed to the vertex lists given, in one pass over the face arrays.
+void replaceFaces(PolyMesh& mesh, const std::vector<FaceEdit>& faces);
+
+// The points removeUnusedPoints dropped: enough to put them back.
+struct PointRemoval
+{
+    std::vector<label> newIndex; // per old point, noLabel if dropped; empty: none dropped
+    std::vector<label> removed;  // old indices, ascending
+    std::vector<Point> removedPositions;
+    bool empty() const { return removed.empty(); }
+};
+
+// Drops the points no face uses, keeping the others in their order (and the point zones
+// on the kept points).
+PointRemoval removeUnusedPoints(PolyMesh& mesh);
+
+// The inverse: the old numbering back, the dropped points where they were (point zones
+// are not given their dropped points back).
+void reinsertPoints(PolyMesh& mesh, const PointRemoval& removal);
+} // namespace pm
