@@ -435,6 +435,35 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     return out;
 }
 
+// Drops the crossing curves whose two parts meet at less than featureAngle (the angle between
+// the crossing triangles' normals, averaged along the curve by length): a crease that shallow
+// is no feature, as a surface edge between such triangles is not (following one costs the
+// faces along it their orthogonality for nothing). Returns how many were dropped.
+label dropShallowCrossings(const TriSurface& s, double featureAngle,
+                           std::vector<IntersectionCurve>& curves)
+{
+    const double limit = featureAngle * M_PI / 180.0;
+    const std::size_t n = curves.size();
+    curves.erase(std::remove_if(curves.begin(), curves.end(),
+                                [&](const IntersectionCurve& c)
+                                {
+                                    double sum = 0.0, length = 0.0;
+                                    for (std::size_t g = 0; g < c.segmentTriangles.size(); ++g)
+                                    {
+                                        const Vector n1 = s.areaNormal(c.segmentTriangles[g][0]);
+                                        const Vector n2 = s.areaNormal(c.segmentTriangles[g][1]);
+                                        const double l = (c.points[g + 1] - c.points[g]).norm();
+                                        const double d = n1.norm() * n2.norm();
+                                        if (d <= 0.0) continue;
+                                        sum += l * std::acos(std::clamp(n1.dot(n2) / d, -1.0, 1.0));
+                                        length += l;
+                                    }
+                                    return length > 0.0 && sum < limit * length;
+                                }),
+                 curves.end());
+    return static_cast<label>(n - curves.size());
+}
+
 // Which crossing curves are concave seen from the mesh. Only the mesh knows which halves of
 // two crossing triangles are its boundary (the visible ones) and which way their normals
 // point: each boundary face whose nearest surface triangle crosses another tells how that
@@ -524,6 +553,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     SurfaceIntersections crossings;
     if (options.followCrossings) crossings = surfaceIntersections(s);
     res.nCrossingCurves = static_cast<label>(crossings.curves.size());
+    res.nShallowCrossings = dropShallowCrossings(s, options.featureAngle, crossings.curves);
     if (sf.edges.empty() && crossings.curves.empty()) return res;
 
     // The curves, and the chains of mesh edges that will follow them: the feature curves,
@@ -852,6 +882,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                << res.nCrossingCurves << " curves where the surface crosses itself ("
                << crossings.nSegments << " crossing triangle pairs), " << res.nCrossingChains
                << " of them found on the mesh";
+    if (res.nShallowCrossings > 0)
+        info() << "; " << res.nShallowCrossings << " of those curves not followed: their parts "
+               << "meet at less than the feature angle";
     info() << '\n';
     info() << "    feature capture: time in moves " << std::fixed << std::setprecision(2)
            << oe.tMoves + ob.tMoves << " s, boundary relaxation " << oe.tRelax + ob.tRelax

@@ -64,7 +64,8 @@ struct FeatureCaptureOptions
     QualityGuardOptions stepGuard{60.0, 3.0, 200};
     // Also follow the curves where the surface crosses itself (overlapping parts, a body
     // through the far-field box): the mesh boundary has a crease there that no surface
-    // edge marks (surface/SurfaceIntersections).
+    // edge marks (surface/SurfaceIntersections). Only where the two parts meet at
+    // featureAngle or more, as for the surface's own edges.
     bool followCrossings = true;
     // Give the node points where a region is reflex (a concave edge meeting convex ones) a
     // second face in that region, by merging them with a chain neighbour (ReflexNodes).
@@ -85,6 +86,7 @@ struct FeatureCaptureResult
     label nChains = 0;                 // curves followed by a chain of mesh edges
     label nCrossingCurves = 0;         // curves where the surface crosses itself
     label nCrossingChains = 0;         // their pieces followed by a chain of mesh edges
+    label nShallowCrossings = 0;       // of the curves, those not followed (a shallow crease)
     label nSlid = 0;                   // chain point moves along their curves (quality)
     label nReprojected = 0;            // boundary points around the chains put back on their region
     Point worstGaveUp = Point::Zero(); // the point farthest from its place among those

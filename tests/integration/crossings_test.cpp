@@ -169,3 +169,21 @@ TEST(CrossingCapture, FollowSurfaceCrossingsNoLeavesTheCrossing)
     for (const FeatureCurve& curve : fc.curves) uncovered += uncoveredSamples(mesh, curve);
     EXPECT_GT(uncovered, 100); // of 117: the boundary faces straddle the crease
 }
+
+// A crossing whose parts meet at less than the feature angle is a shallow crease, as a surface
+// edge between such triangles is no feature: a ball that barely pokes through the side (its
+// surface meets the side at 34 degrees) is not followed, and the mesh is still valid.
+TEST(CrossingCapture, ShallowCrossingIsNotFollowed)
+{
+    const fs::path c =
+        piercedCase("ballShallow", "type sphere; centre (2.5 0.03 -0.02); radius 0.6; levels 4;");
+    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("1 curves where the surface crosses itself"), std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("1 of those curves not followed: their parts meet at less than the "
+                            "feature angle"),
+              std::string::npos)
+        << r.output;
+    EXPECT_NE(r.output.find("Mesh OK."), std::string::npos) << r.output;
+}
