@@ -1,6 +1,7 @@
 #include "fitting/ReflexNodes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -41,14 +42,17 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
                                  const ReflexNodeOptions& options, FittingGeometry& geom)
 {
     ReflexNodeResult res;
-    const label nNodes = std::min<label>(static_cast<label>(fc.nodeSurfacePoint.size()),
-                                         static_cast<label>(mc.nodePoint.size()));
+    const label nNodes = static_cast<label>(std::min(fc.nodes.size(), mc.nodePoint.size()));
+    auto surfacePointOf = [&](label n) {
+        return n < static_cast<label>(fc.nodeSurfacePoint.size()) ? fc.nodeSurfacePoint[n]
+                                                                  : noLabel;
+    };
     // The surface triangles round each meshed node's surface point.
     std::map<label, std::vector<label>> trianglesAt; // surface point -> triangles
     for (label n = 0; n < nNodes; ++n)
-        if (mc.nodePoint[n] != noLabel) trianglesAt[fc.nodeSurfacePoint[n]];
-    if (trianglesAt.empty()) return res;
-    for (label t = 0; t < s.nTriangles(); ++t)
+        if (mc.nodePoint[n] != noLabel && surfacePointOf(n) != noLabel)
+            trianglesAt[surfacePointOf(n)];
+    for (label t = 0; t < s.nTriangles() && !trianglesAt.empty(); ++t)
         for (label v : s.triangles[t])
         {
             const auto it = trianglesAt.find(v);
@@ -58,11 +62,146 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
     std::vector<char> touched(mesh.nCells(), 0);
     const double reflex = options.minReflexAngle * M_PI / 180.0;
 
+    // The face of node point p whose two edges at p are the first edges of the chains of
+    // e1 and e2, noLabel if none.
+    auto faceBetween = [&](label p, const ChainEnd& e1, const ChainEnd& e2)
+    {
+        for (label f : addr.pointBoundaryFaces[p])
+        {
+            const auto [x, y] = neighboursIn(mesh.face(f), p);
+            if ((x == e1.next && y == e2.next) || (x == e2.next && y == e1.next)) return f;
+        }
+        return noLabel;
+    };
+    // Gives node n's point p a second face in the reflex sector between the curves of
+    // border (its only face there is wrap; normal: the region's there): merges p with one of
+    // the two chains' next points whose third boundary face lies in the sector (the face
+    // across its edge that is not a chain edge, held by wrap).
+    auto open = [&](label n, label p, label wrap, const std::array<const ChainEnd*, 2>& border,
+                    Vector normal)
+    {
+        for (const ChainEnd* e : border)
+        {
+            const label a = e->next;
+            if (e->chainSize < 3 || fixed[a]) continue;
+            if (addr.pointBoundaryFaces[a].size() != 3) continue;
+            std::vector<label>& chain = mc.chains[e->curve];
+            const label afterA = e->atStart ? chain[2] : chain[chain.size() - 3];
+            // b: a's neighbour in the wrapping face, joined to the node point after.
+            const label b = otherNeighbour(mesh.face(wrap), a, p);
+            if (b == afterA) continue; // that face's edge at a is the chain's
+            std::vector<label> cells;
+            for (label q : {p, a})
+                for (label c : addr.pointCells[q]) cells.push_back(c);
+            std::sort(cells.begin(), cells.end());
+            cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+            if (std::any_of(cells.begin(), cells.end(), [&](label c) { return touched[c]; }))
+                continue;
+            std::vector<label> faces;
+            std::vector<double> qualityBefore;
+            for (label c : cells)
+            {
+                for (label f : addr.cellFaces[c]) faces.push_back(f);
+                qualityBefore.push_back(cellShape(mesh, addr, mesh.points, c).tetQuality);
+            }
+            const Point from = mesh.points[p];
+            std::optional<std::vector<FaceEdit>> before = mergeEdgePoints(mesh, faces, p, a);
+            if (!before) continue;
+            // Where the merged point goes: where the node point was, half way, or where
+            // the other point was, whichever keeps the cells valid first.
+            bool valid = false;
+            for (const Point& x : {from, Point(0.5 * (from + mesh.points[a])), mesh.points[a]})
+            {
+                mesh.points[p] = x;
+                valid = true;
+                for (std::size_t i = 0; i < cells.size() && valid; ++i)
+                {
+                    const double q = cellShape(mesh, addr, mesh.points, cells[i]).tetQuality;
+                    valid = q >= std::min(options.minTetQuality, qualityBefore[i]) && q > 0.0;
+                }
+                if (valid) break;
+            }
+            const Point to = mesh.points[p];
+            mesh.points[p] = from;
+            if (!valid)
+            {
+                replaceFaces(mesh, *before);
+                continue;
+            }
+            if (to != from)
+            {
+                geom.recordStart(p, from);
+                mesh.points[p] = to;
+            }
+            EdgeMerge m{p, a, std::move(*before), {}};
+            for (const FaceEdit& fe : m.before)
+            {
+                const auto fv = mesh.face(fe.face);
+                m.after.push_back({fe.face, std::vector<label>(fv.begin(), fv.end())});
+            }
+            res.merges.push_back(std::move(m));
+            // The node point's new edge (to b) goes along the bisector of the sector, away
+            // from both bordering curves, in the region's tangent plane.
+            const Point& node = fc.nodes[n];
+            Vector bisector = -((border[0]->curveNext - node).normalized() +
+                                (border[1]->curveNext - node).normalized());
+            if (normal.norm() > 0.0) normal.normalize();
+            bisector -= bisector.dot(normal) * normal;
+            if (bisector.norm() > 1e-6)
+            {
+                const double reach = (mesh.points[b] - mesh.points[p]).norm();
+                res.splitTargets.emplace_back(b, node + reach * bisector.normalized());
+            }
+            for (label c : cells) touched[c] = 1;
+            if (e->atStart)
+                chain.erase(chain.begin() + 1);
+            else
+                chain.erase(chain.end() - 2);
+            ++res.nOpened;
+            return;
+        }
+    };
+
     for (label n = 0; n < nNodes; ++n)
     {
         const label p = mc.nodePoint[n];
         if (p == noLabel || fixed[p]) continue;
-        const label v = fc.nodeSurfacePoint[n];
+        std::vector<ChainEnd> ends;
+        for (std::size_t c = 0; c < mc.chains.size(); ++c)
+        {
+            const std::vector<label>& chain = mc.chains[c];
+            const FeatureCurve& curve = fc.curves[c];
+            if (chain.size() < 2 || curve.points.size() < 2) continue;
+            if (curve.startNode == n && chain.front() == p)
+                ends.push_back({c, true, chain[1], curve.points[1], chain.size()});
+            if (curve.endNode == n && chain.back() == p)
+                ends.push_back({c, false, chain[chain.size() - 2],
+                                curve.points[curve.points.size() - 2], chain.size()});
+        }
+        if (ends.size() < 2) continue;
+        const Point& node = fc.nodes[n];
+        const label v = surfacePointOf(n);
+        if (v == noLabel)
+        {
+            // A node of the crossing curves (no surface point, no regions round it): a face
+            // between two chains is the only one of a reflex sector when it lies on the far
+            // side of the node from the two curves' directions.
+            for (std::size_t i = 0; i < ends.size(); ++i)
+                for (std::size_t j = i + 1; j < ends.size(); ++j)
+                {
+                    const label wrap = faceBetween(p, ends[i], ends[j]);
+                    if (wrap == noLabel) continue;
+                    const Vector t = (ends[i].curveNext - node).normalized() +
+                                     (ends[j].curveNext - node).normalized();
+                    Point centre;
+                    Vector area;
+                    faceCentreAndArea(mesh.points, mesh.face(wrap), centre, area);
+                    if (t.norm() < 0.1 || (centre - node).dot(t) >= 0.0) continue;
+                    ++res.nReflexNodes;
+                    open(n, p, wrap, {&ends[i], &ends[j]}, area);
+                }
+            continue;
+        }
         const std::vector<label>& tris = trianglesAt[v];
         // Each region's angle round the node.
         std::map<label, double> angle;
@@ -75,18 +214,6 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
             const double l = e1.norm() * e2.norm();
             if (l <= 0.0) continue;
             angle[triangleRegion[t]] += std::acos(std::clamp(e1.dot(e2) / l, -1.0, 1.0));
-        }
-        std::vector<ChainEnd> ends;
-        for (std::size_t c = 0; c < mc.chains.size(); ++c)
-        {
-            const std::vector<label>& chain = mc.chains[c];
-            const FeatureCurve& curve = fc.curves[c];
-            if (chain.size() < 2 || curve.points.size() < 2) continue;
-            if (curve.startNode == n && chain.front() == p)
-                ends.push_back({c, true, chain[1], curve.points[1], chain.size()});
-            if (curve.endNode == n && chain.back() == p)
-                ends.push_back({c, false, chain[chain.size() - 2],
-                                curve.points[curve.points.size() - 2], chain.size()});
         }
         for (const auto& [region, a] : angle)
         {
@@ -108,101 +235,13 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
             if (border.size() != 2) continue;
             // The face of the node point between those two chains: the region's only face
             // there, wrapping round the node.
-            const label a1 = border[0]->next, a2 = border[1]->next;
-            label wrap = noLabel;
-            for (label f : addr.pointBoundaryFaces[p])
-            {
-                const auto [x, y] = neighboursIn(mesh.face(f), p);
-                if ((x == a1 && y == a2) || (x == a2 && y == a1)) wrap = f;
-            }
+            const label wrap = faceBetween(p, *border[0], *border[1]);
             if (wrap == noLabel) continue;
             ++res.nReflexNodes;
-            // Merge the node point with one of the two next points whose third boundary
-            // face lies in the region: the face across its edge (not a chain edge) that
-            // the wrapping face holds.
-            for (const ChainEnd* e : border)
-            {
-                const label a = e->next;
-                if (e->chainSize < 3 || fixed[a]) continue;
-                if (addr.pointBoundaryFaces[a].size() != 3) continue;
-                std::vector<label>& chain = mc.chains[e->curve];
-                const label afterA = e->atStart ? chain[2] : chain[chain.size() - 3];
-                // b: a's neighbour in the wrapping face, joined to the node point after.
-                const label b = otherNeighbour(mesh.face(wrap), a, p);
-                if (b == afterA) continue; // that face's edge at a is the chain's
-                std::vector<label> cells;
-                for (label q : {p, a})
-                    for (label c : addr.pointCells[q]) cells.push_back(c);
-                std::sort(cells.begin(), cells.end());
-                cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-                if (std::any_of(cells.begin(), cells.end(), [&](label c) { return touched[c]; }))
-                    continue;
-                std::vector<label> faces;
-                std::vector<double> qualityBefore;
-                for (label c : cells)
-                {
-                    for (label f : addr.cellFaces[c]) faces.push_back(f);
-                    qualityBefore.push_back(cellShape(mesh, addr, mesh.points, c).tetQuality);
-                }
-                const Point from = mesh.points[p];
-                std::optional<std::vector<FaceEdit>> before = mergeEdgePoints(mesh, faces, p, a);
-                if (!before) continue;
-                // Where the merged point goes: where the node point was, half way, or
-                // where the other point was, whichever keeps the cells valid first.
-                bool valid = false;
-                for (const Point& x : {from, Point(0.5 * (from + mesh.points[a])), mesh.points[a]})
-                {
-                    mesh.points[p] = x;
-                    valid = true;
-                    for (std::size_t i = 0; i < cells.size() && valid; ++i)
-                    {
-                        const double q = cellShape(mesh, addr, mesh.points, cells[i]).tetQuality;
-                        valid = q >= std::min(options.minTetQuality, qualityBefore[i]) && q > 0.0;
-                    }
-                    if (valid) break;
-                }
-                const Point to = mesh.points[p];
-                mesh.points[p] = from;
-                if (!valid)
-                {
-                    replaceFaces(mesh, *before);
-                    continue;
-                }
-                if (to != from)
-                {
-                    geom.recordStart(p, from);
-                    mesh.points[p] = to;
-                }
-                EdgeMerge m{p, a, std::move(*before), {}};
-                for (const FaceEdit& fe : m.before)
-                {
-                    const auto fv = mesh.face(fe.face);
-                    m.after.push_back({fe.face, std::vector<label>(fv.begin(), fv.end())});
-                }
-                res.merges.push_back(std::move(m));
-                // The node point's new edge (to b) goes along the bisector of the region's
-                // sector, away from both bordering curves, in the region's tangent plane.
-                Vector normal = Vector::Zero();
-                for (label t : tris)
-                    if (triangleRegion[t] == region) normal += s.areaNormal(t);
-                const Point& node = fc.nodes[n];
-                Vector bisector = -((border[0]->curveNext - node).normalized() +
-                                    (border[1]->curveNext - node).normalized());
-                if (normal.norm() > 0.0) normal.normalize();
-                bisector -= bisector.dot(normal) * normal;
-                if (bisector.norm() > 1e-6)
-                {
-                    const double reach = (mesh.points[b] - mesh.points[p]).norm();
-                    res.splitTargets.emplace_back(b, node + reach * bisector.normalized());
-                }
-                for (label c : cells) touched[c] = 1;
-                if (e->atStart)
-                    chain.erase(chain.begin() + 1);
-                else
-                    chain.erase(chain.end() - 2);
-                ++res.nOpened;
-                break;
-            }
+            Vector normal = Vector::Zero();
+            for (label t : tris)
+                if (triangleRegion[t] == region) normal += s.areaNormal(t);
+            open(n, p, wrap, {border[0], border[1]}, normal);
         }
     }
     return res;

@@ -6,6 +6,9 @@
 // the cell. Merging the node point with the next point of one of that region's two chains
 // gives the node point a fourth boundary face, in the reflex region, and the sector is
 // split between two faces (a topology edit of the boundary cells, no cell is split).
+// Reflex: a region's angle round the node's surface point; at a node of the crossing curves
+// (no surface point), a face between two chains that lies on the far side of the node from
+// both curves' directions.
 #pragma once
 
 #include <vector>

@@ -136,8 +136,10 @@ TEST(CrossingCapture, BallThroughTheFarFieldIsFollowedAllAlongTheCrossing)
 // A box through the far field: its four long edges pierce the side, each at a corner of the
 // crossing rectangle, and are cut there (the pieces outside the box are not followed). Those
 // corners are nodes where a concave curve (the body's edge, seen from the mesh) meets two
-// convex ones, the cut cube's hard case (see features_test.cpp): the samples next to them
-// are missed (13 of 156), the rest followed.
+// convex ones, the cut cube's hard case (see features_test.cpp): their node points are given a
+// second face of the side (fitting/ReflexNodes, by the face's place: a crossing node has no
+// surface point to measure its regions' angles at), and 7 of the 156 samples are missed (13
+// before), 6 of them along the side z = 0.6.
 TEST(CrossingCapture, BoxThroughTheFarFieldIsMostlyFollowedAlongTheCrossing)
 {
     const Meshed m = meshTwice("box", "type box; min (1 -0.5 -0.4); max (3 0.5 0.6); divisions 3;");
@@ -150,7 +152,12 @@ TEST(CrossingCapture, BoxThroughTheFarFieldIsMostlyFollowedAlongTheCrossing)
         << m.log.output;
     EXPECT_NE(m.log.output.find(", 4 of them found on the mesh"), std::string::npos)
         << m.log.output;
-    EXPECT_LE(uncoveredOnRectangle(m.caseDir), 0.1 * 4 * 39);
+    // The rectangle's corners are reflex nodes of the crossing, all four opened.
+    EXPECT_NE(m.log.output.find("4 nodes where a region is reflex had one face of it, 4 of them "
+                                "given a second"),
+              std::string::npos)
+        << m.log.output;
+    EXPECT_LE(uncoveredOnRectangle(m.caseDir), 0.05 * 4 * 39);
 }
 
 // followSurfaceCrossings no: the crossing is not looked for, and the mesh cuts the crease.
