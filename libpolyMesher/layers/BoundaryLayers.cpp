@@ -75,10 +75,12 @@ double cosineOf(const Vector& a, const Vector& d)
 }
 
 // Cosine of the non-orthogonality and skewness of every internal face, by checkMesh's
-// definitions; optionally the skewness of every boundary face too.
+// definitions; optionally the skewness of every boundary face too, and whether a face's
+// pyramids (face centre and area against its cells' centres) are not positive.
 void internalFaceFigures(const PolyMesh& m, const CellFaceAddressing& cells,
                          std::vector<double>& cosine, std::vector<double>& skewness,
-                         std::vector<double>* boundarySkewness = nullptr)
+                         std::vector<double>* boundarySkewness = nullptr,
+                         std::vector<char>* badPyramid = nullptr)
 {
     std::vector<Point> fc, cc;
     std::vector<Vector> fa;
@@ -95,6 +97,19 @@ void internalFaceFigures(const PolyMesh& m, const CellFaceAddressing& cells,
                           cosine[f] = cosineOf(fa[f], cn - co);
                           skewness[f] = faceSkewness(m, f, fc[f], fa[f], co, cn);
                       });
+    if (badPyramid)
+    {
+        badPyramid->assign(m.nFaces(), 0);
+        tbb::parallel_for(label(0), m.nFaces(),
+                          [&](label f)
+                          {
+                              const double tol = 1e-12 * fa[f].squaredNorm();
+                              bool bad = fa[f].dot(fc[f] - cc[m.owner[f]]) <= tol;
+                              if (f < nI)
+                                  bad = bad || fa[f].dot(fc[f] - cc[m.neighbour[f]]) >= -tol;
+                              (*badPyramid)[f] = bad;
+                          });
+    }
     if (!boundarySkewness) return;
     boundarySkewness->resize(m.nBoundaryFaces());
     tbb::parallel_for(label(0), m.nBoundaryFaces(),
@@ -104,6 +119,179 @@ void internalFaceFigures(const PolyMesh& m, const CellFaceAddressing& cells,
                           (*boundarySkewness)[b] =
                               boundaryFaceSkewness(m, f, fc[f], fa[f], cc[m.owner[f]]);
                       });
+}
+
+// Spreads the inward move of the layered points (rank >= 0; their innermost points keep
+// their indices in out) over nRings rings of interior points (on no boundary face) behind
+// them, by mesh edges: each ring point moves by the average of its neighbours' moves,
+// weighted by 1 / edge length (Gauss-Seidel sweeps), the layered points' moves held and
+// the points past the last ring, or on other boundary faces, held in place. On a line of
+// points that is a move falling linearly with the distance: the squeeze spread evenly.
+// Then, as checkMesh would see them, a face that comes out with a pyramid not positive, or
+// beyond the bounds and worse than before, puts the spread points of its cells back (all
+// of them after a few rounds). Returns the points moved and put back.
+std::pair<label, label> spreadSqueeze(PolyMesh& out, const PolyMesh& mesh,
+                                      const std::vector<label>& rank, int nRings, double cosLimit,
+                                      double maxSkewness)
+{
+    const label nP = mesh.nPoints();
+    std::vector<char> onBoundary(nP, 0), ring(nP, 0);
+    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
+    {
+        for (label v : mesh.face(f)) onBoundary[v] = 1;
+    }
+    std::vector<label> ringPoints;
+    for (int r = 1; r <= nRings; ++r)
+    {
+        auto isSource = [&](label q) { return r == 1 ? rank[q] >= 0 : ring[q] == r - 1; };
+        for (label f = 0; f < mesh.nFaces(); ++f)
+        {
+            auto fv = mesh.face(f);
+            const std::size_t n = fv.size();
+            for (std::size_t j = 0; j < n; ++j)
+            {
+                const label a = fv[j], b = fv[(j + 1) % n];
+                for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, a}})
+                {
+                    if (ring[p] != 0 || onBoundary[p] || rank[p] >= 0 || !isSource(q)) continue;
+                    ring[p] = static_cast<char>(r);
+                    ringPoints.push_back(p);
+                }
+            }
+        }
+    }
+    std::vector<char>().swap(onBoundary);
+    std::vector<char>().swap(ring);
+    if (ringPoints.empty()) return {0, 0};
+    std::sort(ringPoints.begin(), ringPoints.end());
+    std::vector<label> index(nP, -1);
+    for (std::size_t i = 0; i < ringPoints.size(); ++i)
+        index[ringPoints[i]] = static_cast<label>(i);
+    std::vector<std::pair<label, label>> links; // (ring point index, any neighbour)
+    // Each edge is in several faces: the duplicates go chunk by chunk (neighbouring faces are
+    // mostly in one chunk), so the list never holds them all at once.
+    std::size_t unique = 0;
+    auto dedupe = [&](std::size_t from)
+    {
+        std::sort(links.begin() + from, links.end());
+        links.erase(std::unique(links.begin() + from, links.end()), links.end());
+    };
+    for (label f = 0; f < mesh.nFaces(); ++f)
+    {
+        auto fv = mesh.face(f);
+        const std::size_t n = fv.size();
+        for (std::size_t j = 0; j < n; ++j)
+        {
+            const label a = fv[j], b = fv[(j + 1) % n];
+            if (index[a] >= 0) links.push_back({index[a], b});
+            if (index[b] >= 0) links.push_back({index[b], a});
+        }
+        if (links.size() - unique > 65536)
+        {
+            dedupe(unique);
+            unique = links.size();
+        }
+    }
+    dedupe(0);
+    links.shrink_to_fit();
+    std::vector<Vector> move(ringPoints.size(), Vector::Zero());
+    for (int sweep = 0; sweep < 4 * nRings + 8; ++sweep)
+    {
+        for (std::size_t k = 0; k < links.size();)
+        {
+            const label i = links[k].first;
+            Vector sum = Vector::Zero();
+            double wsum = 0.0;
+            for (; k < links.size() && links[k].first == i; ++k)
+            {
+                const label q = links[k].second;
+                const Vector m = rank[q] >= 0    ? Vector(out.points[q] - mesh.points[q])
+                                 : index[q] >= 0 ? move[index[q]]
+                                                 : Vector::Zero();
+                const double w =
+                    1.0 / ((mesh.points[q] - mesh.points[ringPoints[i]]).norm() + VSMALL);
+                sum += w * m;
+                wsum += w;
+            }
+            move[i] = sum / wsum;
+        }
+    }
+    // Not held while the cells are checked (the layers' memory peak is near).
+    std::vector<std::pair<label, label>>().swap(links);
+    std::vector<label>().swap(index);
+    const CellFaceAddressing cells = makeCellFaceAddressing(out);
+    std::vector<double> cosPre, skewPre, boundarySkewPre;
+    internalFaceFigures(out, cells, cosPre, skewPre, &boundarySkewPre);
+    std::vector<char> spread(nP, 0);
+    for (label p : ringPoints) spread[p] = 1;
+    for (std::size_t i = 0; i < ringPoints.size(); ++i)
+        out.points[ringPoints[i]] = mesh.points[ringPoints[i]] + move[i];
+    label nMoved = 0, nBackTotal = 0;
+    for (label v = 0; v < nP; ++v) nMoved += spread[v] && out.points[v] != mesh.points[v];
+    std::vector<double> cosNow, skewNow, boundarySkewNow;
+    std::vector<char> badPyramid, restore(nP, 0);
+    for (int round = 0;; ++round)
+    {
+        internalFaceFigures(out, cells, cosNow, skewNow, &boundarySkewNow, &badPyramid);
+        std::fill(restore.begin(), restore.end(), 0);
+        label nBad = 0;
+        const label nI = out.nInternalFaces();
+        for (label f = 0; f < out.nFaces(); ++f)
+        {
+            bool bad = badPyramid[f];
+            if (f < nI)
+            {
+                bad = bad || cosNow[f] < std::min(cosLimit, cosPre[f]) - 1e-12 ||
+                      skewNow[f] > std::max(maxSkewness, skewPre[f]) + 1e-12;
+            }
+            else
+            {
+                bad = bad || boundarySkewNow[f - nI] >
+                                 std::max(maxSkewness, boundarySkewPre[f - nI]) + 1e-12;
+            }
+            if (!bad) continue;
+            ++nBad;
+            for (label c : {out.owner[f], f < nI ? out.neighbour[f] : out.owner[f]})
+            {
+                for (const label* fp = cells.begin(c); fp != cells.end(c); ++fp)
+                {
+                    for (label v : out.face(*fp))
+                    {
+                        if (v < nP && spread[v]) restore[v] = 1;
+                    }
+                }
+            }
+        }
+        if (nBad == 0) break;
+        label nBack = 0;
+        for (std::size_t i = 0; i < ringPoints.size(); ++i)
+        {
+            const label v = ringPoints[i];
+            const bool back = restore[v] || round >= 8;
+            if (back && out.points[v] != mesh.points[v])
+            {
+                out.points[v] = mesh.points[v];
+                ++nBack;
+            }
+        }
+        nBackTotal += nBack;
+        if (nBack == 0) break;
+    }
+    // The spread is kept only if the faces it changed are more orthogonal in all (1 - cos
+    // summed): on a regular mesh squeezing a few more cells a little can cost more than the
+    // first cells gain (a shaken box of cubes), behind a fitted boundary it gains (thin cells).
+    double change = 0.0; // cosNow is the figures of the points as they are now
+    for (label f = 0; f < out.nInternalFaces(); ++f) change += cosPre[f] - cosNow[f];
+    if (change > 0.0)
+    {
+        for (label v : ringPoints)
+        {
+            if (out.points[v] == mesh.points[v]) continue;
+            out.points[v] = mesh.points[v];
+            ++nBackTotal;
+        }
+    }
+    return {nMoved, nBackTotal};
 }
 } // namespace
 
@@ -871,6 +1059,11 @@ PolyMesh insertBoundaryLayers(const PolyMesh& input, const BoundaryLayerSettings
     } // attempts
     // Not held while the cells behind the layer are orthogonalised (the memory peak).
     std::vector<NewFace>().swap(faces);
+    // Nor the input's figures and the attempts' per-point and per-face arrays.
+    std::vector<double>().swap(cosBefore);
+    std::vector<double>().swap(skewBefore);
+    std::vector<Vector>().swap(boundaryArea);
+    std::vector<double>().swap(pointFraction);
     std::vector<label>().swap(verts);
     std::vector<label>().swap(order);
     std::vector<label>().swap(bucketStart);
@@ -884,6 +1077,13 @@ PolyMesh insertBoundaryLayers(const PolyMesh& input, const BoundaryLayerSettings
         stats.maxThickness = std::max(stats.maxThickness, t);
     }
     stats.inserted = true;
+    if (settings.spreadRings > 0)
+    {
+        const auto [moved, back] =
+            spreadSqueeze(out, mesh, rank, settings.spreadRings, cosLimit, maxSkewness);
+        stats.nSpreadMoved = moved;
+        stats.nSpreadUndone = back;
+    }
     if (settings.orthogonaliseBehind)
     {
         // The cells behind the layer were squeezed towards the inside: lower their
@@ -910,10 +1110,10 @@ PolyMesh insertBoundaryLayers(const PolyMesh& input, const BoundaryLayerSettings
         // the worst may still come out beyond the bound: the moved points of its cells go
         // back, until no face is beyond the bound and worse than before.
         std::vector<double> cosNow, skewNow, boundarySkewNow;
-        std::vector<char> restore(out.nPoints(), 0);
+        std::vector<char> restore(out.nPoints(), 0), badPyramid;
         for (int round = 0;; ++round)
         {
-            internalFaceFigures(out, cells, cosNow, skewNow, &boundarySkewNow);
+            internalFaceFigures(out, cells, cosNow, skewNow, &boundarySkewNow, &badPyramid);
             std::fill(restore.begin(), restore.end(), 0);
             label nBad = 0;
             // A boundary face of a cell behind the layer (where the layer ends) is held to
@@ -929,9 +1129,21 @@ PolyMesh insertBoundaryLayers(const PolyMesh& input, const BoundaryLayerSettings
                     for (label v : out.face(*fp)) restore[v] = 1;
                 }
             }
-            for (label f = 0; f < out.nInternalFaces(); ++f)
+            for (label f = 0; f < out.nFaces(); ++f)
             {
-                const bool bad = (cosNow[f] < std::min(cosLimit, cosPre[f]) - 1e-12) ||
+                if (f >= out.nInternalFaces())
+                {
+                    if (!badPyramid[f]) continue;
+                    ++nBad;
+                    const label c = out.owner[f];
+                    for (const label* fp = cells.begin(c); fp != cells.end(c); ++fp)
+                    {
+                        for (label v : out.face(*fp)) restore[v] = 1;
+                    }
+                    continue;
+                }
+                const bool bad = badPyramid[f] ||
+                                 (cosNow[f] < std::min(cosLimit, cosPre[f]) - 1e-12) ||
                                  (skewNow[f] > std::max(maxSkewness, skewPre[f]) + 1e-12);
                 if (!bad) continue;
                 ++nBad;
@@ -982,6 +1194,12 @@ void printBoundaryLayerStats(const BoundaryLayerStats& s, std::ostream& os)
        << " checks failed, " << s.attempts << " rebuilds; " << s.nOrthogonalisedMoves
        << " point moves behind the layer for orthogonality (" << s.nOrthogonalisedUndone
        << " put back); " << s.seconds << " s\n";
+    if (s.nSpreadMoved > 0)
+    {
+        os << "    " << s.nSpreadMoved
+           << " interior points behind the layer take part of its move (" << s.nSpreadUndone
+           << " put back)\n";
+    }
     if (s.nSurfaceMoved + s.nSurfaceUndone > 0)
     {
         os << "    surface mesh before the layers: " << s.nSurfaceMoved

@@ -63,6 +63,13 @@ struct BoundaryLayerSettings
     // (1.5 lost 21 faces on elbow with the fitting's boundary edge term), for stacks 1 to 4 %
     // thinner on average.
     double maxStackRatio = 1.4;
+    // The inward move of the layered points is spread over this many rings of interior points
+    // behind them (by mesh edges), fading with the distance: the cells behind are squeezed a
+    // little each instead of the first ring alone, and a face's 1 - cos grows about with the
+    // square of the squeeze. Measured (session 12, average non-orthogonality, 0 -> 3 -> 4 -> 6
+    // rings): elbow 6.03 -> 5.69 -> 5.63 -> 5.58, socket 6.15 -> 5.95 -> 5.90 -> 5.88, sBend
+    // 5.52 -> 5.37 -> 5.34 -> 5.32; coverage the same, 4 for the time of more.
+    int spreadRings = 4;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
     // Slide the layered boundary points within the surface first, for a surface mesh whose
@@ -101,6 +108,8 @@ struct BoundaryLayerStats
     int attempts = 0;                // topology rebuilds after dropping faces
     label nOrthogonalisedMoves = 0;  // point moves behind the layer (Orthogonaliser)
     label nOrthogonalisedUndone = 0; // points put back: a face got worse beyond the bound
+    label nSpreadMoved = 0;          // interior points that take part of the layer's move
+    label nSpreadUndone = 0;         // of them, put back by the cells' checks
     label nSurfaceMoved = 0;         // boundary points slid within the surface first
     label nSurfaceUndone = 0;        // of the slides, put back by the cells' checks
     double surfaceNonOrthBefore = 0.0; // 2D average over the layered edges, degrees

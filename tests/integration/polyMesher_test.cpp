@@ -289,9 +289,10 @@ INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
 // layer coverage the boundary edge term of the fitting and the gentler stack thinning
 // brought (session 8: elbow 7.59 -> 7.32 at 77.79 -> 77.94 % coverage, sBend 6.28 -> 6.10
 // at 91.4 -> 93.7 %) and the surface orthogonaliser before the layers (session 11: elbow
-// 7.43 -> 6.03 at 79.7 -> 86.5 %, sBend 6.06 -> 5.52 at 93.4 -> 93.5 %). The averages'
-// bounds sit between before and after, so losing the gain fails; the coverage bounds catch a
-// real loss of layers, not a face or two.
+// 7.43 -> 6.03 at 79.7 -> 86.5 %, sBend 6.06 -> 5.52 at 93.4 -> 93.5 %) and the layer's
+// inward move spread over the interior points behind it (session 12: elbow 6.03 -> 5.63,
+// sBend 5.52 -> 5.34, coverage the same). The averages' bounds sit between before and after,
+// so losing the gain fails; the coverage bounds catch a real loss of layers, not a face or two.
 struct LayeredBound
 {
     const char* name;
@@ -336,7 +337,7 @@ TEST_P(LayeredSharedCase, AverageNonOrthogonalityAndCoverage)
 }
 
 INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, LayeredSharedCase,
-                         ::testing::Values(LayeredBound{"elbow_90degree", 6.5, 0.84},
-                                           LayeredBound{"sBendOctree", 5.8, 0.92}),
+                         ::testing::Values(LayeredBound{"elbow_90degree", 5.8, 0.86},
+                                           LayeredBound{"sBendOctree", 5.45, 0.93}),
                          [](const ::testing::TestParamInfo<LayeredBound>& i)
                          { return std::string(i.param.name); });

@@ -3,6 +3,7 @@
 // of checkMesh passing, the dictionary's errors, and 1 vs 2 threads.
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 
 #include <gtest/gtest.h>
 
@@ -191,6 +192,74 @@ TEST(BoundaryLayers, ShakenBoxLayersDoNotRaiseTheMaximumNonOrthogonality)
     EXPECT_LT(after.maxSkewness, 4.0);
     EXPECT_LE(stats.nDroppedFaces, box.nBoundaryFaces() / 20) << stats.nDroppedFaces;
     expectMeshOK(m);
+}
+
+// A shaken box (interior points by 0.25 of a cell) with and without the inward move spread
+// over the interior points behind the layer, orthogonaliser off. With thin first cells (their
+// inner points at 0.6 of a cell from the wall, as a fitted boundary leaves them) the first
+// rings of interior points move (the farther, the less), the points past the last ring stay,
+// and the average non-orthogonality falls at the same stacks (10.66 -> 9.49). In a box of
+// cubes shaken by 0.3 of a cell, squeezing more cells costs more than the first ones gain
+// (10.10 -> 10.19 with the spread kept): it is not kept, the mesh is as without it.
+TEST(BoundaryLayers, SpreadingTheSqueezeLowersTheAverageNonOrthogonality)
+{
+    for (const bool thinFirstCells : {true, false})
+    {
+        const label n = 14;
+        const double h = 1.0 / n;
+        PolyMesh box = makeBoxMesh(n, n, n);
+        for (std::size_t i = 0; i < box.points.size(); ++i)
+        {
+            Point& p = box.points[i];
+            for (int c = 0; c < 3; ++c)
+            {
+                const bool onWall = std::abs(p[c]) < 1e-12 || std::abs(p[c] - 1.0) < 1e-12;
+                if (onWall) continue;
+                if (thinFirstCells && std::abs(p[c] - h) < 1e-9) p[c] = 0.6 * h;
+                if (thinFirstCells && std::abs(p[c] - (1.0 - h)) < 1e-9) p[c] = 1.0 - 0.6 * h;
+                p[c] += (thinFirstCells ? 0.25 : 0.3) * h * wobble(i, c);
+            }
+        }
+        BoundaryLayerSettings spread = layersOn(box, 3, 1.2), plain = spread;
+        plain.spreadRings = 0;
+        spread.orthogonaliseBehind = plain.orthogonaliseBehind = false;
+        ASSERT_EQ(spread.spreadRings, 4);
+        BoundaryLayerStats sSpread, sPlain;
+        const PolyMesh a = insertBoundaryLayers(box, spread, &sSpread);
+        const PolyMesh b = insertBoundaryLayers(box, plain, &sPlain);
+        ASSERT_TRUE(sSpread.inserted && sPlain.inserted) << sSpread.reason << sPlain.reason;
+        EXPECT_EQ(sSpread.nLayeredFaces, sPlain.nLayeredFaces);
+        EXPECT_EQ(sPlain.nSpreadMoved, 0);
+        EXPECT_GT(sSpread.nSpreadMoved, 0);
+        const CheckMeshResults ra = checkMeshQuality(a), rb = checkMeshQuality(b);
+        std::cout << "    " << (thinFirstCells ? "thin first cells" : "cubes")
+                  << ": average non-orthogonality " << rb.avgNonOrth << " -> " << ra.avgNonOrth
+                  << ", max " << rb.maxNonOrth << " -> " << ra.maxNonOrth << std::endl;
+        EXPECT_LE(ra.maxNonOrth, std::max(rb.maxNonOrth, spread.targetNonOrthogonality) + 1e-9);
+        expectMeshOK(a);
+        if (!thinFirstCells)
+        {
+            EXPECT_EQ(sSpread.nSpreadUndone, sSpread.nSpreadMoved);
+            EXPECT_EQ(a.points, b.points);
+            continue;
+        }
+        EXPECT_LT(ra.avgNonOrth, rb.avgNonOrth - 0.5);
+        // The input's interior points by their distance (in cells) from the nearest wall.
+        double moveNear = 0.0, moveFar = 0.0;
+        for (label v = 0; v < box.nPoints(); ++v)
+        {
+            const Point& p = box.points[v];
+            double wall = 1.0;
+            for (int c = 0; c < 3; ++c) wall = std::min({wall, p[c], 1.0 - p[c]});
+            if (wall < 1e-12) continue; // on a wall
+            EXPECT_EQ(b.points[v], p);
+            const double move = (a.points[v] - p).norm();
+            if (wall < 0.7 * h) moveNear = std::max(moveNear, move);
+            if (wall > 5.5 * h) moveFar = std::max(moveFar, move);
+        }
+        EXPECT_GT(moveNear, 0.0);
+        EXPECT_EQ(moveFar, 0.0);
+    }
 }
 
 TEST(BoundaryLayers, NoLayersAskedLeavesTheMesh)
