@@ -14,8 +14,10 @@
 // halved, a few times at most, then the layer ends there too. If that is not enough the
 // layers are not inserted and the result says why. Every layered patch gets the same
 // number of layers (the largest asked for), because stacks of different heights would
-// need hanging points. Last, the cells behind the layer are orthogonalised (the fitting's
-// Orthogonaliser, prism points fixed); a face that comes out of it beyond the bound and
+// need hanging points. Then the inward move is spread over a few rings of interior points
+// behind the layer (kept where the cells' checks pass and only if it lowers the changed
+// faces' non-orthogonality in all). Last, the cells behind the layer are orthogonalised (the
+// fitting's Orthogonaliser, prism points fixed); a face that comes out of it beyond the bound and
 // worse than before has the moved points of its cells put back.
 #pragma once
 
