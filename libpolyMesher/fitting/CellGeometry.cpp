@@ -8,29 +8,38 @@
 
 namespace pm
 {
-void faceCentreAndArea(const std::vector<Point>& points, std::span<const label> face, Point& centre,
-                       Vector& area)
+namespace
+{
+// Positions straight from a vector, for the templates below.
+struct PlainPoints
+{
+    const std::vector<Point>& points;
+    const Point& operator()(label v) const { return points[v]; }
+};
+
+template <class Points>
+void centreAndArea(const Points& points, std::span<const label> face, Point& centre, Vector& area)
 {
     const std::size_t n = face.size();
     if (n == 3)
     {
-        const Point& a = points[face[0]];
-        const Point& b = points[face[1]];
-        const Point& c = points[face[2]];
+        const Point& a = points(face[0]);
+        const Point& b = points(face[1]);
+        const Point& c = points(face[2]);
         centre = (a + b + c) / 3.0;
         area = 0.5 * (b - a).cross(c - a);
         return;
     }
     Point avg = Point::Zero();
-    for (label v : face) avg += points[v];
+    for (label v : face) avg += points(v);
     avg /= static_cast<double>(n);
     Vector sumN = Vector::Zero();
     double sumA = 0.0;
     Point sumAc = Point::Zero();
     for (std::size_t i = 0; i < n; ++i)
     {
-        const Point& p = points[face[i]];
-        const Point& q = points[face[i + 1 == n ? 0 : i + 1]];
+        const Point& p = points(face[i]);
+        const Point& q = points(face[i + 1 == n ? 0 : i + 1]);
         const Vector ni = (q - p).cross(avg - p);
         const double a = ni.norm();
         sumN += ni;
@@ -47,6 +56,20 @@ void faceCentreAndArea(const std::vector<Point>& points, std::span<const label> 
         centre = sumAc / (3.0 * sumA);
         area = 0.5 * sumN;
     }
+}
+
+} // namespace
+
+void faceCentreAndArea(const std::vector<Point>& points, std::span<const label> face, Point& centre,
+                       Vector& area)
+{
+    centreAndArea(PlainPoints{points}, face, centre, area);
+}
+
+void faceCentreAndArea(const PointsWithOneAt& points, std::span<const label> face, Point& centre,
+                       Vector& area)
+{
+    centreAndArea(points, face, centre, area);
 }
 
 namespace
@@ -94,10 +117,9 @@ Point centreFromFaces(const PolyMesh& mesh, std::span<const label> faces, label 
     return std::abs(sumV) > VSMALL ? Point(sumVc / sumV) : cEst;
 }
 
-template <class FaceCentre, class FaceArea>
+template <class Points, class FaceCentre, class FaceArea>
 CellFigures shapeFromFaces(const PolyMesh& mesh, std::span<const label> faces, label c,
-                           const std::vector<Point>& points, const FaceCentre& centre,
-                           const FaceArea& area)
+                           const Points& points, const FaceCentre& centre, const FaceArea& area)
 {
     CellFigures s;
     s.centre = centreFromFaces(mesh, faces, c, centre, area, s.volume);
@@ -113,11 +135,11 @@ CellFigures shapeFromFaces(const PolyMesh& mesh, std::span<const label> faces, l
         const Vector dc = s.centre - cf;
         const std::size_t n = fv.size();
         // Each edge's second end is the next edge's first: one difference per vertex.
-        const Vector first = points[fv[0]] - cf;
+        const Vector first = points(fv[0]) - cf;
         Vector a = first;
         for (std::size_t k = 0; k < n; ++k)
         {
-            const Vector b = k + 1 == n ? first : Vector(points[fv[k + 1]] - cf);
+            const Vector b = k + 1 == n ? first : Vector(points(fv[k + 1]) - cf);
             const double v = sign * a.cross(b).dot(dc) / 6.0;
             a = b;
             minV = std::min(minV, v);
@@ -142,7 +164,8 @@ CellFigures cellShape(const PolyMesh& mesh, const MeshAddressing& addr,
         faceCentreAndArea(points, mesh.face(faces[i]), fb.centre[i], fb.area[i]);
     }
     return shapeFromFaces(
-        mesh, faces, c, points, [&](std::size_t i) -> const Point& { return fb.centre[i]; },
+        mesh, faces, c, PlainPoints{points},
+        [&](std::size_t i) -> const Point& { return fb.centre[i]; },
         [&](std::size_t i) -> const Vector& { return fb.area[i]; });
 }
 
@@ -164,13 +187,17 @@ CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
             faceCentreAndArea(points, mesh.face(f), fb.centre[i], fb.area[i]);
     }
     return shapeFromFaces(
-        mesh, faces, c, points, [&](std::size_t i) -> const Point& { return fb.centre[i]; },
+        mesh, faces, c, PlainPoints{points},
+        [&](std::size_t i) -> const Point& { return fb.centre[i]; },
         [&](std::size_t i) -> const Vector& { return fb.area[i]; });
 }
 
-CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
-                               const std::vector<Point>& points, label c, const label* slots,
-                               const Point* centres, const Vector* areas, bool withTets)
+namespace
+{
+template <class Points>
+CellFigures shapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr, const Points& points,
+                           label c, const label* slots, const Point* centres, const Vector* areas,
+                           bool withTets)
 {
     const auto faces = addr.cellFaces[c];
     auto centre = [&](std::size_t i) -> const Point& { return centres[slots[i]]; };
@@ -180,6 +207,21 @@ CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
     s.centre = centreFromFaces(mesh, faces, c, centre, area, s.volume);
     return s;
 }
+} // namespace
+
+CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
+                               const std::vector<Point>& points, label c, const label* slots,
+                               const Point* centres, const Vector* areas, bool withTets)
+{
+    return shapeFromSlots(mesh, addr, PlainPoints{points}, c, slots, centres, areas, withTets);
+}
+
+CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
+                               const PointsWithOneAt& points, label c, const label* slots,
+                               const Point* centres, const Vector* areas, bool withTets)
+{
+    return shapeFromSlots(mesh, addr, points, c, slots, centres, areas, withTets);
+}
 
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points,
@@ -188,7 +230,7 @@ CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
 {
     const auto faces = addr.cellFaces[c];
     return shapeFromFaces(
-        mesh, faces, c, points,
+        mesh, faces, c, PlainPoints{points},
         [&](std::size_t i) -> const Point& { return faceCentres[faces[i]]; },
         [&](std::size_t i) -> const Vector& { return faceAreas[faces[i]]; });
 }
@@ -333,9 +375,12 @@ double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points, labe
     return faceSkewnessAbove(mesh, points, f, cf, sf, ownerCentre, neighbourCentre, -GREAT);
 }
 
-double faceSkewnessAbove(const PolyMesh& mesh, const std::vector<Point>& points, label f,
-                         const Point& cf, const Vector& sf, const Point& ownerCentre,
-                         const Point* neighbourCentre, double floor)
+namespace
+{
+template <class Points>
+double skewnessAbove(const PolyMesh& mesh, const Points& points, label f, const Point& cf,
+                     const Vector& sf, const Point& ownerCentre, const Point* neighbourCentre,
+                     double floor)
 {
     const Vector cpf = cf - ownerCentre;
     Vector sv;
@@ -356,8 +401,24 @@ double faceSkewnessAbove(const PolyMesh& mesh, const std::vector<Point>& points,
     // fd only grows below, and a division by a larger number is not larger.
     if (sv.norm() / fd <= floor) return floor;
     const Vector svHat = sv / (sv.norm() + VSMALL);
-    for (label v : mesh.face(f)) fd = std::max(fd, std::abs(svHat.dot(points[v] - cf)));
+    for (label v : mesh.face(f)) fd = std::max(fd, std::abs(svHat.dot(points(v) - cf)));
     return std::max(sv.norm() / fd, floor);
+}
+
+} // namespace
+
+double faceSkewnessAbove(const PolyMesh& mesh, const std::vector<Point>& points, label f,
+                         const Point& cf, const Vector& sf, const Point& ownerCentre,
+                         const Point* neighbourCentre, double floor)
+{
+    return skewnessAbove(mesh, PlainPoints{points}, f, cf, sf, ownerCentre, neighbourCentre, floor);
+}
+
+double faceSkewnessAbove(const PolyMesh& mesh, const PointsWithOneAt& points, label f,
+                         const Point& cf, const Vector& sf, const Point& ownerCentre,
+                         const Point* neighbourCentre, double floor)
+{
+    return skewnessAbove(mesh, points, f, cf, sf, ownerCentre, neighbourCentre, floor);
 }
 
 MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr)

@@ -17,6 +17,20 @@ namespace pm
 void faceCentreAndArea(const std::vector<Point>& points, std::span<const label> face, Point& centre,
                        Vector& area);
 
+// The positions of points with one of them, moved, at a trial place: for figures of a trial
+// move without writing it into mesh.points, which other trials read at the same time (the
+// worst faces' parallel trials). The overloads taking it give the numbers of those taking
+// the points with the move written in.
+struct PointsWithOneAt
+{
+    const std::vector<Point>& points;
+    label moved;
+    const Point& at;
+    const Point& operator()(label v) const { return v == moved ? at : points[v]; }
+};
+void faceCentreAndArea(const PointsWithOneAt& points, std::span<const label> face, Point& centre,
+                       Vector& area);
+
 struct CellFigures
 {
     Point centre = Point::Zero();
@@ -143,6 +157,9 @@ CellFigures cellShapeReusing(const PolyMesh& mesh, const MeshAddressing& addr,
 CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
                                const std::vector<Point>& points, label c, const label* slots,
                                const Point* centres, const Vector* areas, bool withTets);
+CellFigures cellShapeFromSlots(const PolyMesh& mesh, const MeshAddressing& addr,
+                               const PointsWithOneAt& points, label c, const label* slots,
+                               const Point* centres, const Vector* areas, bool withTets);
 
 // Shape of cell c from face centres and areas already computed for points.
 CellFigures cellShapeFromFaces(const PolyMesh& mesh, const MeshAddressing& addr,
@@ -164,6 +181,9 @@ double faceSkewness(const PolyMesh& mesh, const std::vector<Point>& points, labe
 // is skipped when the skewness cannot pass floor (its denominator is at least the part from
 // the cell centres): the callers compare skewness against a bound only.
 double faceSkewnessAbove(const PolyMesh& mesh, const std::vector<Point>& points, label f,
+                         const Point& cf, const Vector& sf, const Point& ownerCentre,
+                         const Point* neighbourCentre, double floor);
+double faceSkewnessAbove(const PolyMesh& mesh, const PointsWithOneAt& points, label f,
                          const Point& cf, const Vector& sf, const Point& ownerCentre,
                          const Point* neighbourCentre, double floor);
 

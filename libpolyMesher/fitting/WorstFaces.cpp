@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace pm
@@ -70,7 +71,7 @@ class Neighbourhood
 public:
     // skewFloor: the skewness is held only above it (faceSkewnessAbove), the bound a move
     // is judged against.
-    Neighbourhood(PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
+    Neighbourhood(const PolyMesh& mesh, const MeshAddressing& addr, const FittingGeometry& geom,
                   double softness, double edgeWeight, double skewFloor)
         : mesh_(mesh), addr_(addr), geom_(geom), softness_(softness), edgeWeight_(edgeWeight),
           skewFloor_(skewFloor)
@@ -145,25 +146,22 @@ public:
 
     double size() const { return size_; }
 
-    // Figures with p at x (mesh.points is restored on return). withSkewness false (a probe
-    // for the gradient): no skewness nor tet quality; withSoftMax false: no soft maximum.
+    // Figures with p at x; mesh.points is only read (other trials read it meanwhile).
+    // withSkewness false (a probe for the gradient): no skewness nor tet quality; withSoftMax
+    // false: no soft maximum.
     void evaluate(const Point& x, Figures& out, bool withSkewness, bool withSoftMax = true)
     {
-        Point& at = mesh_.points[p_];
-        const Point saved = at;
-        at = x;
+        const PointsWithOneAt at{mesh_.points, p_, x};
         // The faces with p, then the cells from them: the numbers of cellShape, each face
         // computed once.
         for (std::size_t i = 0; i < faces_.size(); ++i)
         {
-            if (hasPoint_[i])
-                faceCentreAndArea(mesh_.points, mesh_.face(faces_[i]), centres_[i], areas_[i]);
+            if (hasPoint_[i]) faceCentreAndArea(at, mesh_.face(faces_[i]), centres_[i], areas_[i]);
         }
         for (std::size_t i = 0, k = 0; i < cells_.size(); ++i)
         {
-            shapes_[i] =
-                cellShapeFromSlots(mesh_, addr_, mesh_.points, cells_[i], cellSlots_.data() + k,
-                                   centres_.data(), areas_.data(), withSkewness);
+            shapes_[i] = cellShapeFromSlots(mesh_, addr_, at, cells_[i], cellSlots_.data() + k,
+                                            centres_.data(), areas_.data(), withSkewness);
             k += addr_.cellFaces[cells_[i]].size();
         }
         out.worstCos = 1.0;
@@ -188,15 +186,15 @@ public:
                 out.sumOneMinusCos += 1.0 - cosine;
                 if (withSoftMax)
                     angles_.push_back(std::acos(std::clamp(cosine, -1.0, 1.0)) * 180.0 / pi);
-                out.skewness[i] = withSkewness ? faceSkewnessAbove(mesh_, mesh_.points, f, cf, sf,
-                                                                   co, &cn, skewFloor_)
-                                               : 0.0;
+                out.skewness[i] = withSkewness
+                                      ? faceSkewnessAbove(mesh_, at, f, cf, sf, co, &cn, skewFloor_)
+                                      : 0.0;
             }
             else
             {
-                out.skewness[i] = withSkewness ? faceSkewnessAbove(mesh_, mesh_.points, f, cf, sf,
-                                                                   co, nullptr, skewFloor_)
-                                               : 0.0;
+                out.skewness[i] =
+                    withSkewness ? faceSkewnessAbove(mesh_, at, f, cf, sf, co, nullptr, skewFloor_)
+                                 : 0.0;
             }
         }
         // A boundary edge stands for the side faces of the prism layers to come: the line
@@ -214,14 +212,13 @@ public:
             n /= magN;
             Vector d = cb - ca;
             d -= d.dot(n) * n;
-            const Vector side = (mesh_.points[e.b] - mesh_.points[e.a]).cross(n);
+            const Vector side = (at(e.b) - at(e.a)).cross(n);
             const double magD = d.norm(), magSide = side.norm();
             if (magD < VSMALL || magSide < VSMALL) continue;
             const double cosine = std::abs(d.dot(side)) / (magD * magSide);
             out.worstEdgeCos = std::min(out.worstEdgeCos, cosine);
             out.sumOneMinusCos += edgeWeight_ * (1.0 - cosine);
         }
-        at = saved;
         if (!withSoftMax)
         {
             out.softMax = 0.0;
@@ -265,7 +262,7 @@ private:
         return slot != noLabel ? shapes_[slot].centre : geom_.cells[c].centre;
     }
 
-    PolyMesh& mesh_;
+    const PolyMesh& mesh_;
     const MeshAddressing& addr_;
     const FittingGeometry& geom_;
     double softness_;
@@ -388,11 +385,16 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
         Figures now, trial, probe;
     };
     const double edgeWeight = slide ? options.boundaryEdgeWeight : 0.0;
-    Worker worker{
-        Neighbourhood(mesh, addr, geom, options.softness, edgeWeight, options.maxSkewness),
-        {},
-        {},
-        {}};
+    // One per thread: the trials of several points run at once (see descend).
+    tbb::enumerable_thread_specific<Worker> workers(
+        [&]
+        {
+            return Worker{
+                Neighbourhood(mesh, addr, geom, options.softness, edgeWeight, options.maxSkewness),
+                {},
+                {},
+                {}};
+        });
     std::vector<char> movedHere(points.size(), 0);
 
     // Gauss-Seidel descent over points in ascending order: lowerMax moves down the soft
@@ -497,26 +499,110 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
         }
         return nAccepted;
     };
+    // The cells whose figures run reads for point p (reads) and those a move of p changes
+    // (writes: its cells). run reads the points and faces of p's cells, the cells across their
+    // faces and, with edges counted, the boundary faces by p's boundary faces (taken by their
+    // owners, which hold their points); a move of q changes q's faces and cells, all of them
+    // in q's cells, so a move of q can change what run reads for p only if q's cells meet p's
+    // reads.
+    const label nI = mesh.nInternalFaces();
+    auto forReads = [&](label p, const auto& fn)
+    {
+        for (label c : addr.pointCells[p])
+        {
+            fn(c);
+            for (label f : addr.cellFaces[c])
+            {
+                if (f < nI) fn(mesh.owner[f] == c ? mesh.neighbour[f] : mesh.owner[f]);
+            }
+        }
+        if (edgeWeight > 0.0 && addr.isBoundaryPoint[p])
+        {
+            for (label f : addr.pointBoundaryFaces[p])
+                for (label a : mesh.face(f))
+                    for (label g : addr.pointBoundaryFaces[a]) fn(mesh.owner[g]);
+        }
+    };
+    // Gauss-Seidel in ascending order, run level by level: a point's level is one more than
+    // the highest of the earlier points it conflicts with (one whose move can change what it
+    // reads, or which reads what it can move), so the points of a level conflict with none
+    // of the others and run at once, each after every earlier point that can touch its reads
+    // has moved and before any later one has: it sees the state the one-at-a-time sweep would
+    // give it, and the moves are those of that sweep whatever the thread count. The levels
+    // depend on the connectivity only: found once per list of points.
+    struct Outcome
+    {
+        label n = 0;
+        Point to;
+    };
+    std::vector<Outcome> outcomes;
+    std::vector<label> byLevel, levelStart;
+    auto findLevels = [&](const std::vector<label>& pts)
+    {
+        // The cells the points read, ascending; per cell the highest level of the points so
+        // far that read it and that move it (no array of the mesh's size).
+        std::vector<label> cells;
+        for (label p : pts) forReads(p, [&](label c) { cells.push_back(c); });
+        std::sort(cells.begin(), cells.end());
+        cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+        auto slot = [&](label c)
+        { return std::lower_bound(cells.begin(), cells.end(), c) - cells.begin(); };
+        std::vector<label> readLevel(cells.size(), 0), writeLevel(cells.size(), 0);
+        std::vector<label> level(pts.size());
+        label nLevels = 0;
+        for (std::size_t ip = 0; ip < pts.size(); ++ip)
+        {
+            const label p = pts[ip];
+            label l = 0;
+            forReads(p, [&](label c) { l = std::max(l, writeLevel[slot(c)]); });
+            for (label c : addr.pointCells[p]) l = std::max(l, readLevel[slot(c)]);
+            level[ip] = ++l;
+            nLevels = std::max(nLevels, l);
+            forReads(p, [&](label c) { readLevel[slot(c)] = std::max(readLevel[slot(c)], l); });
+            for (label c : addr.pointCells[p]) writeLevel[slot(c)] = l;
+        }
+        // The points by level, ascending within each.
+        levelStart.assign(nLevels + 2, 0);
+        for (label l : level) ++levelStart[l + 1];
+        for (label l = 1; l <= nLevels + 1; ++l) levelStart[l] += levelStart[l - 1];
+        byLevel.resize(pts.size());
+        std::vector<label> fill(levelStart.begin(), levelStart.end() - 1);
+        for (std::size_t ip = 0; ip < pts.size(); ++ip)
+            byLevel[fill[level[ip]]++] = static_cast<label>(ip);
+    };
     auto descend =
         [&](const std::vector<label>& pts, bool lowerMax, int nSweeps, std::vector<char>* moved)
     {
         label nAccepted = 0;
+        findLevels(pts);
+        const label nLevels = static_cast<label>(levelStart.size()) - 2;
         for (int sweep = 0; sweep < nSweeps; ++sweep)
         {
             label nMovedSweep = 0;
-            for (std::size_t ip = 0; ip < pts.size(); ++ip)
+            for (label l = 1; l <= nLevels; ++l)
             {
-                Point to;
-                const label n = run(worker, pts, ip, lowerMax, to);
-                if (n == 0) continue;
-                const label p = pts[ip];
-                nAccepted += n;
-                nMovedSweep += n;
-                if (moved) (*moved)[ip] = 1;
-                geom.recordStart(p, mesh.points[p]);
-                mesh.points[p] = to;
-                const label movedPoint[1] = {p};
-                geom.update(mesh, addr, movedPoint);
+                const label first = levelStart[l], n = levelStart[l + 1] - first;
+                outcomes.resize(n);
+                tbb::parallel_for(label(0), n,
+                                  [&](label i)
+                                  {
+                                      Outcome& o = outcomes[i];
+                                      o.n = run(workers.local(), pts, byLevel[first + i], lowerMax,
+                                                o.to);
+                                  });
+                for (label i = 0; i < n; ++i)
+                {
+                    if (outcomes[i].n == 0) continue;
+                    const label ip = byLevel[first + i];
+                    const label p = pts[ip];
+                    nAccepted += outcomes[i].n;
+                    nMovedSweep += outcomes[i].n;
+                    if (moved) (*moved)[ip] = 1;
+                    geom.recordStart(p, mesh.points[p]);
+                    mesh.points[p] = outcomes[i].to;
+                    const label movedPoint[1] = {p};
+                    geom.update(mesh, addr, movedPoint);
+                }
             }
             if (nMovedSweep == 0) break;
         }

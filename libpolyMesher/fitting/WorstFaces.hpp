@@ -8,9 +8,10 @@
 // fall below SafeMove's quality. Those moves raise the faces next to the worst: the points of the
 // moved points' cells then move down the sum of 1 - cos (the average) without the worst face around
 // them passing the threshold. With layers to come, the boundary edges (the prisms' side faces)
-// count in the average and are held to a bound as well. Serial Gauss-Seidel over the points in
-// ascending order: the result does not depend on the thread count. The figures of a trial move are
-// worked out for the point's cells only.
+// count in the average and are held to a bound as well. Gauss-Seidel over the points in ascending
+// order, the points that cannot touch each other's figures run at once: the moves of the serial
+// sweep, whatever the thread count. The figures of a trial move are worked out for the point's
+// cells only.
 #pragma once
 
 #include <vector>
