@@ -159,8 +159,9 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<label> toCheck = affected;
     std::vector<char> bad;
     // A bit per moved point, not a byte: this function holds the fitting's memory peak on
-    // a large mesh (the smoother's whole-band moves).
-    std::vector<bool> changed(moved.size(), false);
+    // a large mesh (the smoother's whole-band moves). Set in parallel (an atomic or on the
+    // word), so the set does not depend on the order the bad cells come in.
+    std::vector<std::uint64_t> changed((moved.size() + 63) / 64, 0);
     std::vector<label> changedPoints; // moved indices, then points
     for (int round = 0;; ++round)
     {
@@ -177,29 +178,36 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                                              affected.begin());
                 bad[i] = geom.cells[c].tetQuality < limit[k];
             });
+        // The moved points of the bad cells that can still be cut back, marked in parallel
+        // (the whole-mesh moves have many bad cells: the search for each of their points was
+        // this function's largest serial share), then listed in ascending order.
+        tbb::parallel_for(label(0), nCheck,
+                          [&](label i)
+                          {
+                              if (!bad[i]) return;
+                              for (label f : addr.cellFaces[toCheck[i]])
+                              {
+                                  for (label v : mesh.face(f))
+                                  {
+                                      const label k = movedIndex(v);
+                                      if (k == noLabel || !(scale[k] > 0.0)) continue;
+                                      const std::uint64_t bit = std::uint64_t(1) << (k & 63);
+                                      std::atomic_ref<std::uint64_t> word(changed[k >> 6]);
+                                      if (!(word.load(std::memory_order_relaxed) & bit))
+                                          word.fetch_or(bit, std::memory_order_relaxed);
+                                  }
+                              }
+                          });
         changedPoints.clear();
-        for (label i = 0; i < nCheck; ++i)
+        for (std::size_t w = 0; w < changed.size(); ++w)
         {
-            if (!bad[i]) continue;
-            for (label f : addr.cellFaces[toCheck[i]])
-            {
-                for (label v : mesh.face(f))
-                {
-                    const label k = movedIndex(v);
-                    if (k != noLabel && scale[k] > 0.0 && !changed[k])
-                    {
-                        changed[k] = true;
-                        changedPoints.push_back(k);
-                    }
-                }
-            }
+            for (std::uint64_t bits = changed[w]; bits != 0; bits &= bits - 1)
+                changedPoints.push_back(static_cast<label>(64 * w + __builtin_ctzll(bits)));
+            changed[w] = 0;
         }
         if (changedPoints.empty()) break;
-        // Moved indices ascend with the points.
-        std::sort(changedPoints.begin(), changedPoints.end());
         for (label& k : changedPoints)
         {
-            changed[k] = false;
             const label v = moved[k];
             if (scale[k] == 1.0f)
             {
@@ -215,12 +223,38 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         }
         geom.update(mesh, addr, changedPoints);
         toCheck.clear();
-        for (label v : changedPoints)
+        std::size_t nCells = 0;
+        for (label v : changedPoints) nCells += addr.pointCells[v].size();
+        if (nCells * 16 < std::size_t(nC))
         {
-            for (label c : addr.pointCells[v]) toCheck.push_back(c);
+            for (label v : changedPoints)
+            {
+                for (label c : addr.pointCells[v]) toCheck.push_back(c);
+            }
+            std::sort(toCheck.begin(), toCheck.end());
+            toCheck.erase(std::unique(toCheck.begin(), toCheck.end()), toCheck.end());
         }
-        std::sort(toCheck.begin(), toCheck.end());
-        toCheck.erase(std::unique(toCheck.begin(), toCheck.end()), toCheck.end());
+        else
+        {
+            // Many: marked in parallel by their place in affected (which holds every cell of a
+            // moved point), in bad's room (free until the next round), and read off in order.
+            bad.assign(affected.size(), 0);
+            tbb::parallel_for(std::size_t(0), changedPoints.size(),
+                              [&](std::size_t i)
+                              {
+                                  for (label c : addr.pointCells[changedPoints[i]])
+                                  {
+                                      const auto at =
+                                          std::lower_bound(affected.begin(), affected.end(), c);
+                                      std::atomic_ref<char>(bad[at - affected.begin()])
+                                          .store(1, std::memory_order_relaxed);
+                                  }
+                              });
+            for (std::size_t i = 0; i < affected.size(); ++i)
+            {
+                if (bad[i]) toCheck.push_back(affected[i]);
+            }
+        }
     }
     changedPoints.clear();
     for (std::size_t k = 0; k < moved.size(); ++k)

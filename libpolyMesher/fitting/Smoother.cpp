@@ -1,8 +1,10 @@
 #include "fitting/Smoother.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "fitting/CellGeometry.hpp"
@@ -107,27 +109,43 @@ std::vector<label> bandPoints(const PolyMesh& mesh, const MeshAddressing& addr,
         front.push_back(p);
     }
     out = front;
+    // A layer's cells and points are marked in parallel: each is taken by the one thread whose
+    // exchange finds it unmarked. The points a layer reaches are those of the cells of the
+    // front not in before, in an order that depends on the threads, but the band is listed
+    // in ascending order below.
+    tbb::enumerable_thread_specific<std::vector<label>> reached;
     for (int layer = 0; layer < nLayers && !front.empty(); ++layer)
     {
+        tbb::parallel_for(std::size_t(0), front.size(),
+                          [&](std::size_t i)
+                          {
+                              std::vector<label>& mine = reached.local();
+                              for (label c : addr.pointCells[front[i]])
+                              {
+                                  std::atomic_ref<char> cell(cellIn[c]);
+                                  if (cell.load(std::memory_order_relaxed) ||
+                                      cell.exchange(1, std::memory_order_relaxed))
+                                      continue;
+                                  for (label f : addr.cellFaces[c])
+                                  {
+                                      for (label v : mesh.face(f))
+                                      {
+                                          std::atomic_ref<char> point(pointIn[v]);
+                                          if (point.load(std::memory_order_relaxed) ||
+                                              point.exchange(1, std::memory_order_relaxed))
+                                              continue;
+                                          mine.push_back(v);
+                                      }
+                                  }
+                              }
+                          });
         next.clear();
-        for (label p : front)
+        for (std::vector<label>& mine : reached)
         {
-            for (label c : addr.pointCells[p])
-            {
-                if (cellIn[c]) continue;
-                cellIn[c] = 1;
-                for (label f : addr.cellFaces[c])
-                {
-                    for (label v : mesh.face(f))
-                    {
-                        if (pointIn[v]) continue;
-                        pointIn[v] = 1;
-                        next.push_back(v);
-                        out.push_back(v);
-                    }
-                }
-            }
+            next.insert(next.end(), mine.begin(), mine.end());
+            mine.clear();
         }
+        out.insert(out.end(), next.begin(), next.end());
         front.swap(next);
     }
     // Ascending: a small band by sorting what it found, a large one by a pass over the marks.
