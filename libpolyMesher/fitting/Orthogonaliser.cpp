@@ -5,6 +5,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "fitting/ParallelCompact.hpp"
+
 namespace pm
 {
 namespace
@@ -471,14 +473,21 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                     }
                     to = mesh.points[p] + step;
                 });
-            for (std::size_t j = 0; j < n; ++j)
-            {
-                const label p = active[i0 + j];
-                if (chunkTrial[j] == mesh.points[p]) continue;
-                movers.push_back(static_cast<label>(i0 + j));
-                undonePoints.push_back(p); // the movers' points, for cellsAround
-                trial.push_back(chunkTrial[j]);
-            }
+            const std::size_t base = movers.size();
+            compactInOrder(
+                n, [&](std::size_t j) { return chunkTrial[j] != mesh.points[active[i0 + j]]; },
+                [&](std::size_t nNew)
+                {
+                    movers.resize(base + nNew);
+                    undonePoints.resize(base + nNew); // the movers' points, for cellsAround
+                    trial.resize(base + nNew);
+                },
+                [&](std::size_t j, std::size_t k)
+                {
+                    movers[base + k] = static_cast<label>(i0 + j);
+                    undonePoints[base + k] = active[i0 + j];
+                    trial[base + k] = chunkTrial[j];
+                });
         }
         if (movers.empty()) break;
         cellsAround(undonePoints, changedCells);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "fitting/CellGeometry.hpp"
 
@@ -540,8 +541,10 @@ QualityGuardResult guardQuality(PolyMesh& mesh, const MeshAddressing& addr, Poin
     // The journal's moved points by point (for the look-up) and their start positions.
     std::vector<label> order(reference.points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<label>(i);
-    std::sort(order.begin(), order.end(),
-              [&](label a, label b) { return reference.points[a] < reference.points[b]; });
+    // No point is twice in the journal: one order whatever the sort (in parallel: a serial
+    // sort of a step's whole boundary was a serial share of the projection).
+    tbb::parallel_sort(order.begin(), order.end(),
+                       [&](label a, label b) { return reference.points[a] < reference.points[b]; });
     std::vector<label> moved, movedEntry, sortedPoints(order.size());
     for (std::size_t i = 0; i < order.size(); ++i)
     {

@@ -19,8 +19,8 @@ namespace
 {
 // geom.recordStart(moved[i], from[i]) for every i, in that order: which points a journal
 // lacks is found in parallel (a bit per point, in words of 64 so no two threads write one),
-// so the serial part is a pass over the bits and the points to record (a pass over every
-// moved point's journal entry was a serial share of the whole-mesh moves).
+// and the entries are written in parallel too (a pass over every moved point's journal entry,
+// then over the points to record, was a serial share of the whole-mesh moves).
 void recordStarts(FittingGeometry& geom, const std::vector<label>& moved,
                   const std::vector<Point>& from)
 {
@@ -40,14 +40,43 @@ void recordStarts(FittingGeometry& geom, const std::vector<label>& moved,
                               }
                               lacks[w] = bits;
                           });
-        for (std::size_t w = 0; w < lacks.size(); ++w)
-        {
-            for (std::uint64_t bits = lacks[w]; bits != 0; bits &= bits - 1)
-            {
-                const std::size_t i = 64 * w + __builtin_ctzll(bits);
-                j->record(moved[i], from[i]);
-            }
-        }
+        // Each word's entries go after those of the words before it: counted, then written in
+        // parallel, in the order of record one by one (moved holds no point twice).
+        constexpr std::size_t wordsPerBlock = 256;
+        const std::size_t nBlocks = (lacks.size() + wordsPerBlock - 1) / wordsPerBlock;
+        std::vector<std::size_t> blockFirst(nBlocks + 1, 0);
+        tbb::parallel_for(std::size_t(0), nBlocks,
+                          [&](std::size_t b)
+                          {
+                              std::size_t n = 0;
+                              const std::size_t end =
+                                  std::min(lacks.size(), wordsPerBlock * b + wordsPerBlock);
+                              for (std::size_t w = wordsPerBlock * b; w < end; ++w)
+                                  n += __builtin_popcountll(lacks[w]);
+                              blockFirst[b + 1] = n;
+                          });
+        for (std::size_t b = 0; b < nBlocks; ++b) blockFirst[b + 1] += blockFirst[b];
+        const std::size_t first = j->points.size();
+        j->points.resize(first + blockFirst[nBlocks]);
+        j->start.resize(first + blockFirst[nBlocks]);
+        tbb::parallel_for(std::size_t(0), nBlocks,
+                          [&](std::size_t b)
+                          {
+                              std::size_t at = first + blockFirst[b];
+                              const std::size_t end =
+                                  std::min(lacks.size(), wordsPerBlock * b + wordsPerBlock);
+                              for (std::size_t w = wordsPerBlock * b; w < end; ++w)
+                              {
+                                  for (std::uint64_t bits = lacks[w]; bits != 0; bits &= bits - 1)
+                                  {
+                                      const std::size_t i = 64 * w + __builtin_ctzll(bits);
+                                      j->recorded[moved[i]] = 1;
+                                      j->points[at] = moved[i];
+                                      j->start[at] = from[i];
+                                      ++at;
+                                  }
+                              }
+                          });
     }
 }
 

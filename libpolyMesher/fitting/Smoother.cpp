@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "fitting/CellGeometry.hpp"
+#include "fitting/ParallelCompact.hpp"
 
 namespace pm
 {
@@ -300,13 +301,19 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
             tbb::parallel_for(std::size_t(0), n,
                               [&](std::size_t i)
                               { chunkTrial[i] = proposal(activePoint(c0 + i)); });
-            for (std::size_t i = 0; i < n; ++i)
-            {
-                const label p = activePoint(c0 + i);
-                if (chunkTrial[i] == mesh.points[p]) continue;
-                movers.push_back(p);
-                trial.push_back(chunkTrial[i]);
-            }
+            const std::size_t base = movers.size();
+            compactInOrder(
+                n, [&](std::size_t i) { return chunkTrial[i] != mesh.points[activePoint(c0 + i)]; },
+                [&](std::size_t nNew)
+                {
+                    movers.resize(base + nNew);
+                    trial.resize(base + nNew);
+                },
+                [&](std::size_t i, std::size_t k)
+                {
+                    movers[base + k] = activePoint(c0 + i);
+                    trial[base + k] = chunkTrial[i];
+                });
         }
         // The places on the surface asked for the boundary points (by index into movers).
         boundaryAsked.clear();
