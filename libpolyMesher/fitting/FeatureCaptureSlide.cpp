@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace pm
@@ -312,6 +313,7 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
             for (; it != regionSliders.end() && it->first == c; ++it) dirty[it->second] = 1;
         }
     };
+    tbb::enumerable_thread_specific<PointStar::Buffers> buffers;
     for (int pass = 0; pass < options.nPasses; ++pass)
     {
         label nPass = 0;
@@ -336,7 +338,8 @@ ChainSlideResult slideChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
                                   const double lo = sPrev + 0.2 * (s0 - sPrev);
                                   const double hi = sNext - 0.2 * (sNext - s0);
                                   const PointStar& star = stars[k];
-                                  PointStar::Buffers buf;
+                                  // Kept per thread: no allocation per slider and pass.
+                                  PointStar::Buffers& buf = buffers.local();
                                   const double now =
                                       worstWithPointAt(mesh, addr, geom, p, mesh.points[p],
                                                        options.safe.minTetQuality, star, buf);
