@@ -556,7 +556,8 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
             label l = 0;
             forReads(p, [&](label c) { l = std::max(l, writeLevel[slot(c)]); });
             for (label c : addr.pointCells[p]) l = std::max(l, readLevel[slot(c)]);
-            level[ip] = ++l;
+            level[ip] = options.oneAtATime ? static_cast<label>(ip) + 1 : ++l;
+            l = level[ip];
             nLevels = std::max(nLevels, l);
             forReads(p, [&](label c) { readLevel[slot(c)] = std::max(readLevel[slot(c)], l); });
             for (label c : addr.pointCells[p]) writeLevel[slot(c)] = l;

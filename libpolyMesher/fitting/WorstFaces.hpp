@@ -62,6 +62,9 @@ struct WorstFacesOptions
     // lower averages than 25 or 30, weight 0.5 lower than 0 (no edge term), 1 or 2.
     double boundaryEdgeWeight = 0.0;
     double allowedEdgeAngle = 40.0;
+    // Every point on its own, in ascending order: the serial sweep, which the points run at
+    // once must give bit for bit (for the tests).
+    bool oneAtATime = false;
 };
 
 struct WorstFacesResult

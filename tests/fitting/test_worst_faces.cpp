@@ -1,7 +1,7 @@
 // WorstFaces: lowers the maximum non-orthogonality of a jittered block without raising the
 // average or the skewness beyond its bound, leaves an orthogonal mesh and fixed points alone,
 // slides boundary points only along the surface, and gives the same points with 1 and 2
-// threads.
+// threads, and the same points as the one-at-a-time sweep.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -240,4 +240,36 @@ TEST(WorstFaces, BoundaryEdgesHeldWhenTheyCount)
     EXPECT_GT(free, 5.0);
     std::cout << "worst boundary edge " << free << " without the edges, " << held << " with them ("
               << nSlidFree << ", " << nSlidHeld << " points slid)\n";
+}
+
+TEST(WorstFaces, PointsRunAtOnceGiveTheSerialSweep)
+{
+    // The points whose figures cannot touch each other's run at once: the moves must be
+    // those of the one-at-a-time sweep, bit for bit, inside (a jittered block) and with
+    // sliding boundary points whose boundary edges count (their reads reach the boundary
+    // faces beyond their cells).
+    auto compare = [](const PolyMesh& start, WorstFacesOptions o, const NearestSurface* surface)
+    {
+        PolyMesh serial = start, levelled = start;
+        o.oneAtATime = true;
+        const WorstFacesResult rs = run(serial, {}, o, surface, 2);
+        o.oneAtATime = false;
+        const WorstFacesResult rl = run(levelled, {}, o, surface, 2);
+        EXPECT_GT(rs.nMoved, 0);
+        EXPECT_EQ(rs.nMoved, rl.nMoved);
+        EXPECT_EQ(rs.nAverageMoved, rl.nAverageMoved);
+        EXPECT_EQ(serial.points, levelled.points);
+        return rs.nAverageMoved;
+    };
+    compare(test::jitteredBlock(8, 0.35, 9), lowThreshold(), nullptr);
+    const int n = 6;
+    const TriSurface box = test::boxSurface(n, 1.0, false);
+    const BruteForceNearest nearest(box);
+    PolyMesh start = shakenSides(n);
+    test::perturbInterior(start, MeshAddressing(start).isBoundaryPoint, 0.3 * 2.0 / n, 3);
+    WorstFacesOptions o;
+    o.threshold = 10.0;
+    o.slideBoundary = true;
+    o.boundaryEdgeWeight = 0.5;
+    EXPECT_GT(compare(start, o, &nearest), 0);
 }
