@@ -17,6 +17,18 @@ namespace pm
 template <class Keep, class Grow, class Emit>
 std::size_t compactInOrder(std::size_t n, const Keep& keep, const Grow& grow, const Emit& emit)
 {
+    // Few items: in this thread (the parallel passes pay only for many).
+    if (n < 16384)
+    {
+        std::size_t nKept = 0;
+        for (std::size_t i = 0; i < n; ++i) nKept += keep(i) ? 1 : 0;
+        grow(nKept);
+        for (std::size_t i = 0, k = 0; i < n; ++i)
+        {
+            if (keep(i)) emit(i, k++);
+        }
+        return nKept;
+    }
     constexpr std::size_t block = 4096;
     const std::size_t nBlocks = (n + block - 1) / block;
     std::vector<std::size_t> blockFirst(nBlocks + 1, 0);

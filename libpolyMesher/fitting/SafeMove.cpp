@@ -25,6 +25,15 @@ void recordStarts(FittingGeometry& geom, const std::vector<label>& moved,
                   const std::vector<Point>& from)
 {
     const std::size_t n = moved.size();
+    // Few points (most calls): one by one; the parallel passes pay only for a large move.
+    if (n < 16384)
+    {
+        for (PointJournal* j : geom.journals)
+        {
+            for (std::size_t i = 0; i < n; ++i) j->record(moved[i], from[i]);
+        }
+        return;
+    }
     std::vector<std::uint64_t> lacks((n + 63) / 64);
     for (PointJournal* j : geom.journals)
     {
@@ -210,23 +219,30 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         // The moved points of the bad cells that can still be cut back, marked in parallel
         // (the whole-mesh moves have many bad cells: the search for each of their points was
         // this function's largest serial share), then listed in ascending order.
-        tbb::parallel_for(label(0), nCheck,
-                          [&](label i)
-                          {
-                              if (!bad[i]) return;
-                              for (label f : addr.cellFaces[toCheck[i]])
-                              {
-                                  for (label v : mesh.face(f))
-                                  {
-                                      const label k = movedIndex(v);
-                                      if (k == noLabel || !(scale[k] > 0.0)) continue;
-                                      const std::uint64_t bit = std::uint64_t(1) << (k & 63);
-                                      std::atomic_ref<std::uint64_t> word(changed[k >> 6]);
-                                      if (!(word.load(std::memory_order_relaxed) & bit))
-                                          word.fetch_or(bit, std::memory_order_relaxed);
-                                  }
-                              }
-                          });
+        auto markBad = [&](label i)
+        {
+            if (!bad[i]) return;
+            for (label f : addr.cellFaces[toCheck[i]])
+            {
+                for (label v : mesh.face(f))
+                {
+                    const label k = movedIndex(v);
+                    if (k == noLabel || !(scale[k] > 0.0)) continue;
+                    const std::uint64_t bit = std::uint64_t(1) << (k & 63);
+                    std::atomic_ref<std::uint64_t> word(changed[k >> 6]);
+                    if (!(word.load(std::memory_order_relaxed) & bit))
+                        word.fetch_or(bit, std::memory_order_relaxed);
+                }
+            }
+        };
+        // Few cells to check (most calls): in this thread, as a parallel loop pays only for
+        // many.
+        if (nCheck < 2048)
+        {
+            for (label i = 0; i < nCheck; ++i) markBad(i);
+        }
+        else
+            tbb::parallel_for(label(0), nCheck, markBad);
         changedPoints.clear();
         for (std::size_t w = 0; w < changed.size(); ++w)
         {

@@ -117,29 +117,35 @@ std::vector<label> bandPoints(const PolyMesh& mesh, const MeshAddressing& addr,
     tbb::enumerable_thread_specific<std::vector<label>> reached;
     for (int layer = 0; layer < nLayers && !front.empty(); ++layer)
     {
-        tbb::parallel_for(std::size_t(0), front.size(),
-                          [&](std::size_t i)
-                          {
-                              std::vector<label>& mine = reached.local();
-                              for (label c : addr.pointCells[front[i]])
-                              {
-                                  std::atomic_ref<char> cell(cellIn[c]);
-                                  if (cell.load(std::memory_order_relaxed) ||
-                                      cell.exchange(1, std::memory_order_relaxed))
-                                      continue;
-                                  for (label f : addr.cellFaces[c])
-                                  {
-                                      for (label v : mesh.face(f))
-                                      {
-                                          std::atomic_ref<char> point(pointIn[v]);
-                                          if (point.load(std::memory_order_relaxed) ||
-                                              point.exchange(1, std::memory_order_relaxed))
-                                              continue;
-                                          mine.push_back(v);
-                                      }
-                                  }
-                              }
-                          });
+        auto reach = [&](std::size_t i)
+        {
+            std::vector<label>& mine = reached.local();
+            for (label c : addr.pointCells[front[i]])
+            {
+                std::atomic_ref<char> cell(cellIn[c]);
+                if (cell.load(std::memory_order_relaxed) ||
+                    cell.exchange(1, std::memory_order_relaxed))
+                    continue;
+                for (label f : addr.cellFaces[c])
+                {
+                    for (label v : mesh.face(f))
+                    {
+                        std::atomic_ref<char> point(pointIn[v]);
+                        if (point.load(std::memory_order_relaxed) ||
+                            point.exchange(1, std::memory_order_relaxed))
+                            continue;
+                        mine.push_back(v);
+                    }
+                }
+            }
+        };
+        // A small front in this thread: the parallel loop pays only for a large one.
+        if (front.size() < 1024)
+        {
+            for (std::size_t i = 0; i < front.size(); ++i) reach(i);
+        }
+        else
+            tbb::parallel_for(std::size_t(0), front.size(), reach);
         next.clear();
         for (std::vector<label>& mine : reached)
         {
