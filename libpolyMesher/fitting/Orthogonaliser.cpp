@@ -478,9 +478,10 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                 n, [&](std::size_t j) { return chunkTrial[j] != mesh.points[active[i0 + j]]; },
                 [&](std::size_t nNew)
                 {
-                    movers.resize(base + nNew);
-                    undonePoints.resize(base + nNew); // the movers' points, for cellsAround
-                    trial.resize(base + nNew);
+                    resizeAsPushBack(movers, base + nNew);
+                    // the movers' points, for cellsAround
+                    resizeAsPushBack(undonePoints, base + nNew);
+                    resizeAsPushBack(trial, base + nNew);
                 },
                 [&](std::size_t j, std::size_t k)
                 {

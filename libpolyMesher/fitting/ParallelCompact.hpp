@@ -11,6 +11,20 @@
 
 namespace pm
 {
+// v.resize(size), with the capacity push_back one at a time would have left (doubling from
+// the capacity now): an exact fit would be outgrown at the next call, and its reallocation
+// (old and new buffer at once) was a new memory peak of the smoother's whole-band moves.
+template <class V> void resizeAsPushBack(V& v, std::size_t size)
+{
+    if (size > v.capacity())
+    {
+        std::size_t cap = std::max<std::size_t>(v.capacity(), 1);
+        while (cap < size) cap *= 2;
+        v.reserve(cap);
+    }
+    v.resize(size);
+}
+
 // Counts the i in [0, n) with keep(i), calls grow(count), then emit(i, k) for the k-th of
 // them (k from 0, ascending with i). keep is called twice per item (for the count, then for
 // the writes), so it should be cheap; emit calls run in parallel, each with its own k.

@@ -6,6 +6,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "fitting/ParallelCompact.hpp"
+
 namespace pm
 {
 SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
@@ -66,8 +68,8 @@ void recordStarts(FittingGeometry& geom, const std::vector<label>& moved,
                           });
         for (std::size_t b = 0; b < nBlocks; ++b) blockFirst[b + 1] += blockFirst[b];
         const std::size_t first = j->points.size();
-        j->points.resize(first + blockFirst[nBlocks]);
-        j->start.resize(first + blockFirst[nBlocks]);
+        resizeAsPushBack(j->points, first + blockFirst[nBlocks]);
+        resizeAsPushBack(j->start, first + blockFirst[nBlocks]);
         tbb::parallel_for(std::size_t(0), nBlocks,
                           [&](std::size_t b)
                           {

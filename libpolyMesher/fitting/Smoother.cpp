@@ -312,8 +312,8 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                 n, [&](std::size_t i) { return chunkTrial[i] != mesh.points[activePoint(c0 + i)]; },
                 [&](std::size_t nNew)
                 {
-                    movers.resize(base + nNew);
-                    trial.resize(base + nNew);
+                    resizeAsPushBack(movers, base + nNew);
+                    resizeAsPushBack(trial, base + nNew);
                 },
                 [&](std::size_t i, std::size_t k)
                 {
