@@ -6,6 +6,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "fitting/ParallelCompact.hpp"
+
 namespace pm
 {
 SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr, std::vector<Point>& trial,
@@ -19,12 +21,21 @@ namespace
 {
 // geom.recordStart(moved[i], from[i]) for every i, in that order: which points a journal
 // lacks is found in parallel (a bit per point, in words of 64 so no two threads write one),
-// so the serial part is a pass over the bits and the points to record (a pass over every
-// moved point's journal entry was a serial share of the whole-mesh moves).
+// and the entries are written in parallel too (a pass over every moved point's journal entry,
+// then over the points to record, was a serial share of the whole-mesh moves).
 void recordStarts(FittingGeometry& geom, const std::vector<label>& moved,
                   const std::vector<Point>& from)
 {
     const std::size_t n = moved.size();
+    // Few points (most calls): one by one; the parallel passes pay only for a large move.
+    if (n < 16384)
+    {
+        for (PointJournal* j : geom.journals)
+        {
+            for (std::size_t i = 0; i < n; ++i) j->record(moved[i], from[i]);
+        }
+        return;
+    }
     std::vector<std::uint64_t> lacks((n + 63) / 64);
     for (PointJournal* j : geom.journals)
     {
@@ -40,14 +51,43 @@ void recordStarts(FittingGeometry& geom, const std::vector<label>& moved,
                               }
                               lacks[w] = bits;
                           });
-        for (std::size_t w = 0; w < lacks.size(); ++w)
-        {
-            for (std::uint64_t bits = lacks[w]; bits != 0; bits &= bits - 1)
-            {
-                const std::size_t i = 64 * w + __builtin_ctzll(bits);
-                j->record(moved[i], from[i]);
-            }
-        }
+        // Each word's entries go after those of the words before it: counted, then written in
+        // parallel, in the order of record one by one (moved holds no point twice).
+        constexpr std::size_t wordsPerBlock = 256;
+        const std::size_t nBlocks = (lacks.size() + wordsPerBlock - 1) / wordsPerBlock;
+        std::vector<std::size_t> blockFirst(nBlocks + 1, 0);
+        tbb::parallel_for(std::size_t(0), nBlocks,
+                          [&](std::size_t b)
+                          {
+                              std::size_t n = 0;
+                              const std::size_t end =
+                                  std::min(lacks.size(), wordsPerBlock * b + wordsPerBlock);
+                              for (std::size_t w = wordsPerBlock * b; w < end; ++w)
+                                  n += __builtin_popcountll(lacks[w]);
+                              blockFirst[b + 1] = n;
+                          });
+        for (std::size_t b = 0; b < nBlocks; ++b) blockFirst[b + 1] += blockFirst[b];
+        const std::size_t first = j->points.size();
+        resizeAsPushBack(j->points, first + blockFirst[nBlocks]);
+        resizeAsPushBack(j->start, first + blockFirst[nBlocks]);
+        tbb::parallel_for(std::size_t(0), nBlocks,
+                          [&](std::size_t b)
+                          {
+                              std::size_t at = first + blockFirst[b];
+                              const std::size_t end =
+                                  std::min(lacks.size(), wordsPerBlock * b + wordsPerBlock);
+                              for (std::size_t w = wordsPerBlock * b; w < end; ++w)
+                              {
+                                  for (std::uint64_t bits = lacks[w]; bits != 0; bits &= bits - 1)
+                                  {
+                                      const std::size_t i = 64 * w + __builtin_ctzll(bits);
+                                      j->recorded[moved[i]] = 1;
+                                      j->points[at] = moved[i];
+                                      j->start[at] = from[i];
+                                      ++at;
+                                  }
+                              }
+                          });
     }
 }
 
@@ -159,8 +199,9 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<label> toCheck = affected;
     std::vector<char> bad;
     // A bit per moved point, not a byte: this function holds the fitting's memory peak on
-    // a large mesh (the smoother's whole-band moves).
-    std::vector<bool> changed(moved.size(), false);
+    // a large mesh (the smoother's whole-band moves). Set in parallel (an atomic or on the
+    // word), so the set does not depend on the order the bad cells come in.
+    std::vector<std::uint64_t> changed((moved.size() + 63) / 64, 0);
     std::vector<label> changedPoints; // moved indices, then points
     for (int round = 0;; ++round)
     {
@@ -177,29 +218,43 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                                              affected.begin());
                 bad[i] = geom.cells[c].tetQuality < limit[k];
             });
-        changedPoints.clear();
-        for (label i = 0; i < nCheck; ++i)
+        // The moved points of the bad cells that can still be cut back, marked in parallel
+        // (the whole-mesh moves have many bad cells: the search for each of their points was
+        // this function's largest serial share), then listed in ascending order.
+        auto markBad = [&](label i)
         {
-            if (!bad[i]) continue;
+            if (!bad[i]) return;
             for (label f : addr.cellFaces[toCheck[i]])
             {
                 for (label v : mesh.face(f))
                 {
                     const label k = movedIndex(v);
-                    if (k != noLabel && scale[k] > 0.0 && !changed[k])
-                    {
-                        changed[k] = true;
-                        changedPoints.push_back(k);
-                    }
+                    if (k == noLabel || !(scale[k] > 0.0)) continue;
+                    const std::uint64_t bit = std::uint64_t(1) << (k & 63);
+                    std::atomic_ref<std::uint64_t> word(changed[k >> 6]);
+                    if (!(word.load(std::memory_order_relaxed) & bit))
+                        word.fetch_or(bit, std::memory_order_relaxed);
                 }
             }
+        };
+        // Few cells to check (most calls): in this thread, as a parallel loop pays only for
+        // many.
+        if (nCheck < 2048)
+        {
+            for (label i = 0; i < nCheck; ++i) markBad(i);
+        }
+        else
+            tbb::parallel_for(label(0), nCheck, markBad);
+        changedPoints.clear();
+        for (std::size_t w = 0; w < changed.size(); ++w)
+        {
+            for (std::uint64_t bits = changed[w]; bits != 0; bits &= bits - 1)
+                changedPoints.push_back(static_cast<label>(64 * w + __builtin_ctzll(bits)));
+            changed[w] = 0;
         }
         if (changedPoints.empty()) break;
-        // Moved indices ascend with the points.
-        std::sort(changedPoints.begin(), changedPoints.end());
         for (label& k : changedPoints)
         {
-            changed[k] = false;
             const label v = moved[k];
             if (scale[k] == 1.0f)
             {
@@ -215,12 +270,38 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         }
         geom.update(mesh, addr, changedPoints);
         toCheck.clear();
-        for (label v : changedPoints)
+        std::size_t nCells = 0;
+        for (label v : changedPoints) nCells += addr.pointCells[v].size();
+        if (nCells * 16 < std::size_t(nC))
         {
-            for (label c : addr.pointCells[v]) toCheck.push_back(c);
+            for (label v : changedPoints)
+            {
+                for (label c : addr.pointCells[v]) toCheck.push_back(c);
+            }
+            std::sort(toCheck.begin(), toCheck.end());
+            toCheck.erase(std::unique(toCheck.begin(), toCheck.end()), toCheck.end());
         }
-        std::sort(toCheck.begin(), toCheck.end());
-        toCheck.erase(std::unique(toCheck.begin(), toCheck.end()), toCheck.end());
+        else
+        {
+            // Many: marked in parallel by their place in affected (which holds every cell of a
+            // moved point), in bad's room (free until the next round), and read off in order.
+            bad.assign(affected.size(), 0);
+            tbb::parallel_for(std::size_t(0), changedPoints.size(),
+                              [&](std::size_t i)
+                              {
+                                  for (label c : addr.pointCells[changedPoints[i]])
+                                  {
+                                      const auto at =
+                                          std::lower_bound(affected.begin(), affected.end(), c);
+                                      std::atomic_ref<char>(bad[at - affected.begin()])
+                                          .store(1, std::memory_order_relaxed);
+                                  }
+                              });
+            for (std::size_t i = 0; i < affected.size(); ++i)
+            {
+                if (bad[i]) toCheck.push_back(affected[i]);
+            }
+        }
     }
     changedPoints.clear();
     for (std::size_t k = 0; k < moved.size(); ++k)

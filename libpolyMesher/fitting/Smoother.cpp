@@ -1,11 +1,14 @@
 #include "fitting/Smoother.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "fitting/CellGeometry.hpp"
+#include "fitting/ParallelCompact.hpp"
 
 namespace pm
 {
@@ -107,27 +110,49 @@ std::vector<label> bandPoints(const PolyMesh& mesh, const MeshAddressing& addr,
         front.push_back(p);
     }
     out = front;
+    // A layer's cells and points are marked in parallel: each is taken by the one thread whose
+    // exchange finds it unmarked. The points a layer reaches are those of the cells of the
+    // front not in before, in an order that depends on the threads, but the band is listed
+    // in ascending order below.
+    tbb::enumerable_thread_specific<std::vector<label>> reached;
     for (int layer = 0; layer < nLayers && !front.empty(); ++layer)
     {
-        next.clear();
-        for (label p : front)
+        auto reach = [&](std::size_t i)
         {
-            for (label c : addr.pointCells[p])
+            std::vector<label>& mine = reached.local();
+            for (label c : addr.pointCells[front[i]])
             {
-                if (cellIn[c]) continue;
-                cellIn[c] = 1;
+                std::atomic_ref<char> cell(cellIn[c]);
+                if (cell.load(std::memory_order_relaxed) ||
+                    cell.exchange(1, std::memory_order_relaxed))
+                    continue;
                 for (label f : addr.cellFaces[c])
                 {
                     for (label v : mesh.face(f))
                     {
-                        if (pointIn[v]) continue;
-                        pointIn[v] = 1;
-                        next.push_back(v);
-                        out.push_back(v);
+                        std::atomic_ref<char> point(pointIn[v]);
+                        if (point.load(std::memory_order_relaxed) ||
+                            point.exchange(1, std::memory_order_relaxed))
+                            continue;
+                        mine.push_back(v);
                     }
                 }
             }
+        };
+        // A small front in this thread: the parallel loop pays only for a large one.
+        if (front.size() < 1024)
+        {
+            for (std::size_t i = 0; i < front.size(); ++i) reach(i);
         }
+        else
+            tbb::parallel_for(std::size_t(0), front.size(), reach);
+        next.clear();
+        for (std::vector<label>& mine : reached)
+        {
+            next.insert(next.end(), mine.begin(), mine.end());
+            mine.clear();
+        }
+        out.insert(out.end(), next.begin(), next.end());
         front.swap(next);
     }
     // Ascending: a small band by sorting what it found, a large one by a pass over the marks.
@@ -282,13 +307,19 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
             tbb::parallel_for(std::size_t(0), n,
                               [&](std::size_t i)
                               { chunkTrial[i] = proposal(activePoint(c0 + i)); });
-            for (std::size_t i = 0; i < n; ++i)
-            {
-                const label p = activePoint(c0 + i);
-                if (chunkTrial[i] == mesh.points[p]) continue;
-                movers.push_back(p);
-                trial.push_back(chunkTrial[i]);
-            }
+            const std::size_t base = movers.size();
+            compactInOrder(
+                n, [&](std::size_t i) { return chunkTrial[i] != mesh.points[activePoint(c0 + i)]; },
+                [&](std::size_t nNew)
+                {
+                    resizeAsPushBack(movers, base + nNew);
+                    resizeAsPushBack(trial, base + nNew);
+                },
+                [&](std::size_t i, std::size_t k)
+                {
+                    movers[base + k] = activePoint(c0 + i);
+                    trial[base + k] = chunkTrial[i];
+                });
         }
         // The places on the surface asked for the boundary points (by index into movers).
         boundaryAsked.clear();
