@@ -249,23 +249,48 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
 
 bool undoEdgeMerges(PolyMesh& mesh, const std::vector<EdgeMerge>& merges)
 {
+    if (merges.empty()) return true;
+    // The faces holding a merge's kept point, from one pass over the faces: every face a
+    // merge changed holds its kept point after it, or the point a later merge kept instead.
+    std::vector<label> kept;
+    for (const EdgeMerge& m : merges) kept.push_back(m.kept);
+    std::sort(kept.begin(), kept.end());
+    kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
+    std::vector<label> candidates;
+    for (label f = 0; f < mesh.nFaces(); ++f)
+        for (label v : mesh.face(f))
+            if (std::binary_search(kept.begin(), kept.end(), v))
+            {
+                candidates.push_back(f);
+                break;
+            }
+    // Undone last first, into a pending list (one pass over the face arrays at the end): a
+    // face's content is its pending one if it has one.
+    std::map<label, std::vector<label>> pending;
     for (auto m = merges.rbegin(); m != merges.rend(); ++m)
     {
-        std::vector<FaceEdit> back;
         for (std::size_t i = 0; i < m->after.size(); ++i)
         {
             const std::vector<label>& now = m->after[i].vertices;
             label found = noLabel;
-            for (label f = 0; f < mesh.nFaces() && found == noLabel; ++f)
+            for (label f : candidates)
             {
-                const auto fv = mesh.face(f);
-                if (std::equal(fv.begin(), fv.end(), now.begin(), now.end())) found = f;
+                const auto it = pending.find(f);
+                const std::span<const label> fv =
+                    it != pending.end() ? std::span<const label>(it->second) : mesh.face(f);
+                if (std::equal(fv.begin(), fv.end(), now.begin(), now.end()))
+                {
+                    found = f;
+                    break;
+                }
             }
             if (found == noLabel) return false;
-            back.push_back({found, m->before[i].vertices});
+            pending[found] = m->before[i].vertices;
         }
-        replaceFaces(mesh, back);
     }
+    std::vector<FaceEdit> back;
+    for (auto& [f, vertices] : pending) back.push_back({f, std::move(vertices)});
+    replaceFaces(mesh, back);
     return true;
 }
 } // namespace pm

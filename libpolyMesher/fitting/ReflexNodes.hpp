@@ -62,6 +62,7 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
                                  const ReflexNodeOptions& options, FittingGeometry& geom);
 
 // Undoes merges, last first, on a mesh in the same point numbering; the faces are found by
-// their vertex lists (a fitting band renumbers them). False if a face is not found.
+// their vertex lists (a fitting band renumbers them) among those holding a kept point. False
+// (mesh untouched) if a face is not found.
 bool undoEdgeMerges(PolyMesh& mesh, const std::vector<EdgeMerge>& merges);
 } // namespace pm
