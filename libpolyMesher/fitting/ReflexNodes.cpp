@@ -19,19 +19,10 @@ struct ChainEnd
     std::size_t chainSize = 0; // points in the chain
 };
 
-// The two neighbours of p in face f (p must be in it).
-std::pair<label, label> neighboursIn(std::span<const label> f, label p)
-{
-    const std::size_t n = f.size();
-    for (std::size_t i = 0; i < n; ++i)
-        if (f[i] == p) return {f[(i + n - 1) % n], f[(i + 1) % n]};
-    return {noLabel, noLabel};
-}
-
 // The neighbour of a in face f other than p.
 label otherNeighbour(std::span<const label> f, label a, label p)
 {
-    const auto [before, after] = neighboursIn(f, a);
+    const auto [before, after] = faceNeighbours(f, a);
     return before == p ? after : before;
 }
 } // namespace
@@ -68,7 +59,7 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
     {
         for (label f : addr.pointBoundaryFaces[p])
         {
-            const auto [x, y] = neighboursIn(mesh.face(f), p);
+            const auto [x, y] = faceNeighbours(mesh.face(f), p);
             if ((x == e1.next && y == e2.next) || (x == e2.next && y == e1.next)) return f;
         }
         return noLabel;

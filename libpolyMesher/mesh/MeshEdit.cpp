@@ -4,18 +4,21 @@
 
 namespace pm
 {
-namespace
-{
-// Whether a and b follow each other (either way round) in the cyclic list f.
-bool cyclicNeighbours(std::span<const label> f, label a, label b)
+std::pair<label, label> faceNeighbours(std::span<const label> f, label p)
 {
     const std::size_t n = f.size();
     for (std::size_t i = 0; i < n; ++i)
-    {
-        if (f[i] != a) continue;
-        return f[(i + 1) % n] == b || f[(i + n - 1) % n] == b;
-    }
-    return false;
+        if (f[i] == p) return {f[(i + n - 1) % n], f[(i + 1) % n]};
+    return {noLabel, noLabel};
+}
+
+namespace
+{
+// Whether a and b follow each other (either way round) in face f.
+bool cyclicNeighbours(std::span<const label> f, label a, label b)
+{
+    const auto [before, after] = faceNeighbours(f, a);
+    return before == b || after == b;
 }
 
 // The points next to p in the faces listed that hold it (other than `except`), sorted.
@@ -25,14 +28,9 @@ std::vector<label> edgeNeighbours(const PolyMesh& mesh, const std::vector<label>
     std::vector<label> out;
     for (label f : faces)
     {
-        const auto fv = mesh.face(f);
-        const std::size_t n = fv.size();
-        for (std::size_t i = 0; i < n; ++i)
-        {
-            if (fv[i] != p) continue;
-            for (label q : {fv[(i + 1) % n], fv[(i + n - 1) % n]})
-                if (q != except) out.push_back(q);
-        }
+        const auto [before, after] = faceNeighbours(mesh.face(f), p);
+        for (label q : {before, after})
+            if (q != noLabel && q != except) out.push_back(q);
     }
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());

@@ -6,6 +6,7 @@
 
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "mesh/PolyMesh.hpp"
@@ -18,6 +19,9 @@ struct FaceEdit
     label face = noLabel;
     std::vector<label> vertices;
 };
+
+// The two points next to p in face f (before it, after it), noLabel if f does not hold p.
+std::pair<label, label> faceNeighbours(std::span<const label> f, label p);
 
 // Merges point `removed` into point `kept` (the two ends of an edge of the mesh), given
 // candidateFaces: a superset of the faces that hold either point (any order, repeats
