@@ -1,6 +1,7 @@
 #include "octree/Octree.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <map>
@@ -9,6 +10,7 @@
 #include <sstream>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "core/Error.hpp"
@@ -851,6 +853,124 @@ label Octree::classify(bool verbose)
         if (onRootBoundary[a]) compOnBoundary[comp[a]] = 1;
     }
 
+    // Calls visit(b) for every leaf b sharing a face, an edge or a vertex with leaf a (its 26
+    // neighbour cells of its own size: a coarser or equal leaf there is the neighbour; a
+    // subdivided cell is scanned, its leaves being contiguous in Morton order, for the leaves
+    // touching a); true as soon as visit returns true.
+    auto visitTouching = [&](std::size_t a, const auto& visit) -> bool
+    {
+        const LeafCoord& c = coords_[a];
+        const int sa = maxDepth - c.level;
+        const std::int64_t nCells = std::int64_t(1) << c.level;
+        const std::int64_t alo[3] = {std::int64_t(c.i) << sa, std::int64_t(c.j) << sa,
+                                     std::int64_t(c.k) << sa};
+        const std::int64_t ahi[3] = {alo[0] + (std::int64_t(1) << sa),
+                                     alo[1] + (std::int64_t(1) << sa),
+                                     alo[2] + (std::int64_t(1) << sa)};
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                {
+                    if (!dx && !dy && !dz) continue;
+                    const std::int64_t i = std::int64_t(c.i) + dx, j = std::int64_t(c.j) + dy,
+                                       k = std::int64_t(c.k) + dz;
+                    if (i < 0 || j < 0 || k < 0 || i >= nCells || j >= nCells || k >= nCells)
+                        continue;
+                    const label b = findLeaf(c.level, i, j, k, label(a));
+                    if (coords_[b].level <= c.level)
+                    {
+                        if (visit(b)) return true;
+                        continue;
+                    }
+                    const std::uint64_t keyHi =
+                        mortonKey(c.level, i, j, k) + (std::uint64_t(1) << (3 * sa));
+                    for (std::size_t x = std::size_t(b); x < n && keys_[x] < keyHi; ++x)
+                    {
+                        const LeafCoord& cx = coords_[x];
+                        const int sx = maxDepth - cx.level;
+                        const std::int64_t xlo[3] = {std::int64_t(cx.i) << sx,
+                                                     std::int64_t(cx.j) << sx,
+                                                     std::int64_t(cx.k) << sx};
+                        const std::int64_t w = std::int64_t(1) << sx;
+                        bool touch = true;
+                        for (int d = 0; d < 3 && touch; ++d)
+                            touch = xlo[d] <= ahi[d] && xlo[d] + w >= alo[d];
+                        if (touch && visit(label(x))) return true;
+                    }
+                }
+        return false;
+    };
+
+    // Pairs of regions (c1 < c2) with surface leaves between them at most two leaves thick:
+    // the regions touching each surface leaf, joined with those of the surface leaves it
+    // touches.
+    auto neighbourRegions = [&]()
+    {
+        std::vector<label> wallIndex(n, noLabel);
+        std::vector<label> walls;
+        for (std::size_t a = 0; a < n; ++a)
+            if (state_[a] & wallBit) wallIndex[a] = label(walls.size()), walls.push_back(label(a));
+        constexpr int slots = 4;
+        std::vector<std::array<label, slots>> near(walls.size());
+        auto add = [](std::array<label, slots>& set, label c)
+        {
+            for (label& x : set)
+            {
+                if (x == c) return;
+                if (x == noLabel)
+                {
+                    x = c;
+                    return;
+                }
+            }
+        };
+        parallelFor(walls.size(),
+                    [&](std::size_t w)
+                    {
+                        near[w].fill(noLabel);
+                        visitTouching(std::size_t(walls[w]),
+                                      [&](label b)
+                                      {
+                                          if (comp[b] != noLabel) add(near[w], comp[b]);
+                                          return false;
+                                      });
+                    });
+        // Per thread, sorted and made unique after: the same pairs whatever the threads.
+        tbb::enumerable_thread_specific<std::vector<std::pair<label, label>>> found;
+        parallelFor(walls.size(),
+                    [&](std::size_t w)
+                    {
+                        std::array<label, 2 * slots> set;
+                        set.fill(noLabel);
+                        int m = 0;
+                        auto take = [&](const std::array<label, slots>& from)
+                        {
+                            for (label c : from)
+                                if (c != noLabel &&
+                                    std::find(set.begin(), set.begin() + m, c) == set.begin() + m &&
+                                    m < 2 * slots)
+                                    set[m++] = c;
+                        };
+                        take(near[w]);
+                        visitTouching(std::size_t(walls[w]),
+                                      [&](label b)
+                                      {
+                                          if (wallIndex[b] != noLabel) take(near[wallIndex[b]]);
+                                          return false;
+                                      });
+                        auto& mine = found.local();
+                        for (int x = 0; x < m; ++x)
+                            for (int y = x + 1; y < m; ++y)
+                                mine.emplace_back(std::min(set[x], set[y]),
+                                                  std::max(set[x], set[y]));
+                    });
+        std::vector<std::pair<label, label>> pairs;
+        for (const auto& f : found) pairs.insert(pairs.end(), f.begin(), f.end());
+        std::sort(pairs.begin(), pairs.end());
+        pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+        return pairs;
+    };
+
     std::vector<char> selected(nComp, 0);
     if (settings_.locationInMesh)
     {
@@ -939,7 +1059,72 @@ label Octree::classify(bool verbose)
             std::vector<std::int64_t> compVote(nComp, 0);
             for (std::size_t a = 0; a < n; ++a)
                 if (comp[a] != noLabel) compVote[comp[a]] += vote[a];
-            for (label c = 0; c < nComp; ++c) selected[c] = !compOnBoundary[c] && compVote[c] <= 0;
+            // Nesting depth of the regions: 0 reached from the root box, 1 enclosed by the
+            // outermost surfaces, 2 inside a body within those... Two regions are neighbours
+            // when the surface leaves between them are at most two leaves thick.
+            const std::vector<std::pair<label, label>> pairs = neighbourRegions();
+            std::vector<std::vector<label>> next(nComp);
+            for (const auto& [c1, c2] : pairs)
+            {
+                next[c1].push_back(c2);
+                next[c2].push_back(c1);
+            }
+            std::vector<int> depth(nComp, -1);
+            std::vector<label> front;
+            for (label c = 0; c < nComp; ++c)
+                if (compOnBoundary[c]) depth[c] = 0, front.push_back(c);
+            for (int d = 1; !front.empty(); ++d)
+            {
+                std::vector<label> reached;
+                for (label c : front)
+                    for (label e : next[c])
+                        if (depth[e] < 0) depth[e] = d, reached.push_back(e);
+                std::sort(reached.begin(), reached.end());
+                front = std::move(reached);
+            }
+            // The regions just inside the outermost surfaces are the domain (what a single
+            // closed region is, whatever its orientation); deeper ones follow the orientation,
+            // unless they border a kept region closer to the outside: a body whose normals
+            // point out of it, as CAD writes them, inside a far-field box whose normals point
+            // out of the domain would otherwise be meshed too (its wall inside the mesh).
+            std::int64_t nDeepDropped = 0, deepLeaves = 0, nFlippedKept = 0;
+            for (label c = 0; c < nComp; ++c)
+            {
+                selected[c] = !compOnBoundary[c] && (depth[c] == 1 || compVote[c] <= 0);
+                nFlippedKept += depth[c] == 1 && compVote[c] > 0;
+            }
+            std::vector<label> byDepth;
+            for (label c = 0; c < nComp; ++c)
+                if (depth[c] >= 2 && selected[c]) byDepth.push_back(c);
+            std::stable_sort(byDepth.begin(), byDepth.end(),
+                             [&](label a, label b) { return depth[a] < depth[b]; });
+            for (label c : byDepth)
+                for (label e : next[c])
+                    if (selected[e] && depth[e] >= 0 && depth[e] < depth[c] && selected[c])
+                    {
+                        selected[c] = 0;
+                        ++nDeepDropped;
+                        deepLeaves += compSize[c];
+                    }
+            const bool warn = verbose && !regionWarningsGiven_;
+            regionWarningsGiven_ =
+                regionWarningsGiven_ || (verbose && (nDeepDropped > 0 || nFlippedKept > 0));
+            if (warn && nDeepDropped > 0)
+            {
+                warning("octree: " + std::to_string(nDeepDropped) +
+                        (nDeepDropped == 1 ? " closed region" : " closed regions") +
+                        " inside the domain (" + std::to_string(deepLeaves) +
+                        " leaves), the surface round them facing as if they were part of it: "
+                        "taken as solid bodies whose normals point out of them, not meshed (give "
+                        "locationInMesh to choose the region)");
+            }
+            if (warn && nFlippedKept > 0)
+            {
+                warning("octree: the surface round " + std::to_string(nFlippedKept) +
+                        (nFlippedKept == 1 ? " region" : " regions") +
+                        " just inside the outermost surfaces faces mostly into them; meshed as "
+                        "the domain all the same (give locationInMesh to choose the region)");
+            }
             if (std::none_of(selected.begin(), selected.end(), [](char s) { return s; }))
             {
                 fatal("octree: the surface orientation marks every closed region as outside; "
@@ -956,60 +1141,11 @@ label Octree::classify(bool verbose)
     for (std::size_t a = 0; a < n; ++a)
         if (comp[a] != noLabel && selected[comp[a]]) kept[a] = 1;
     auto keptInside = [&](label b) { return comp[b] != noLabel && selected[comp[b]]; };
-    parallelFor(
-        n,
-        [&](std::size_t a)
-        {
-            if (!(state_[a] & wallBit)) return;
-            const LeafCoord& c = coords_[a];
-            const int sa = maxDepth - c.level;
-            const std::int64_t nCells = std::int64_t(1) << c.level;
-            const std::int64_t alo[3] = {std::int64_t(c.i) << sa, std::int64_t(c.j) << sa,
-                                         std::int64_t(c.k) << sa};
-            const std::int64_t ahi[3] = {alo[0] + (std::int64_t(1) << sa),
-                                         alo[1] + (std::int64_t(1) << sa),
-                                         alo[2] + (std::int64_t(1) << sa)};
-            for (int dz = -1; dz <= 1; ++dz)
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx)
-                    {
-                        if (!dx && !dy && !dz) continue;
-                        const std::int64_t i = std::int64_t(c.i) + dx, j = std::int64_t(c.j) + dy,
-                                           k = std::int64_t(c.k) + dz;
-                        if (i < 0 || j < 0 || k < 0 || i >= nCells || j >= nCells || k >= nCells)
-                            continue;
-                        const label b = findLeaf(c.level, i, j, k, label(a));
-                        if (coords_[b].level <= c.level)
-                        {
-                            if (keptInside(b))
-                            {
-                                kept[a] = 2;
-                                return;
-                            }
-                            continue;
-                        }
-                        const std::uint64_t keyHi =
-                            mortonKey(c.level, i, j, k) + (std::uint64_t(1) << (3 * sa));
-                        for (std::size_t x = std::size_t(b); x < n && keys_[x] < keyHi; ++x)
-                        {
-                            if (!keptInside(label(x))) continue;
-                            const LeafCoord& cx = coords_[x];
-                            const int sx = maxDepth - cx.level;
-                            const std::int64_t xlo[3] = {std::int64_t(cx.i) << sx,
-                                                         std::int64_t(cx.j) << sx,
-                                                         std::int64_t(cx.k) << sx};
-                            const std::int64_t w = std::int64_t(1) << sx;
-                            bool touch = true;
-                            for (int d = 0; d < 3 && touch; ++d)
-                                touch = xlo[d] <= ahi[d] && xlo[d] + w >= alo[d];
-                            if (touch)
-                            {
-                                kept[a] = 2;
-                                return;
-                            }
-                        }
-                    }
-        });
+    parallelFor(n,
+                [&](std::size_t a)
+                {
+                    if ((state_[a] & wallBit) && visitTouching(a, keptInside)) kept[a] = 2;
+                });
     label reKept = 0;
     std::int64_t nKept = 0, nKeptWall = 0;
     for (std::size_t a = 0; a < n; ++a)

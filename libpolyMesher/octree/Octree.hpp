@@ -10,6 +10,12 @@
 // refinement of the kept region to maxCellSize and the objectRefinements, 2:1 balance
 // across vertices, and a final inside/outside. Every stage is parallel (oneTBB) with
 // positional writes only, so the result does not depend on the number of threads.
+//
+// Inside/outside without locationInMesh: the regions reached from the root box are
+// outside; one enclosed region is the domain; of several, the ones just inside the
+// outermost surfaces are the domain, and deeper ones follow the surface's orientation
+// (normals out of the domain) unless they border a kept region nearer the outside (a body
+// whose normals point out of it, as CAD writes them, is solid all the same).
 #pragma once
 
 #include <array>
@@ -148,6 +154,7 @@ private:
     std::vector<LeafCoord> coords_;
     std::vector<std::uint64_t> keys_;
     std::vector<std::uint8_t> state_;
+    bool regionWarningsGiven_ = false;    // classify runs more than once: warn once
     std::vector<std::int64_t> itemStart_; // CSR into items_
     std::vector<std::uint32_t> items_;    // primitive | exactBit (touches the closed box)
 };

@@ -287,6 +287,51 @@ TEST(Octree, ExternalFlowKeepsTheRegionBetweenBodyAndFarField)
     EXPECT_GT(n2, 0);
 }
 
+// A body written as CAD writes it (normals out of the body) in a far-field box whose normals
+// point out of the domain: the body's inside faces as the domain's does, but it borders the
+// region just inside the far field, which is kept, so it is taken as solid. The same with
+// every normal flipped, and with two such bodies overlapping (their common part is inside
+// both).
+TEST(Octree, BodiesFacingEitherWayInAFarFieldAreNotMeshed)
+{
+    Quiet q;
+    const double r = 0.7;
+    auto keptOutsideBodies = [&](TriSurface surf, const std::vector<Point>& centres)
+    {
+        OctreeSettings s = basicSettings(0.5);
+        s.boundaryCellSize = 0.2;
+        Octree t(surf, s);
+        t.build();
+        const OctreeLeaves kept = t.keptLeaves();
+        label nInside = 0;
+        for (label a = 0; a < kept.size(); ++a)
+        {
+            if (kept.status[a] != LeafStatus::inside) continue;
+            ++nInside;
+            const Point c = kept.leafBox(kept.leaves[a]).centre();
+            for (const Point& b : centres)
+                if ((c - b).norm() < r - 0.1) return label(-1); // a leaf inside a body
+            if (c.cwiseAbs().maxCoeff() > 2.0) return label(-2);
+        }
+        return nInside;
+    };
+    const TriSurface box = makeBox(Point(-2, -2, -2), Point(2, 2, 2), 2, "farField");
+    {
+        TriSurface surf = box;
+        appendSurface(surf, makeSphere(Point(0, 0, 0), r, 3, "body"));
+        EXPECT_GT(keptOutsideBodies(surf, {Point(0, 0, 0)}), 100);
+        flipAll(surf); // every normal into the domain
+        EXPECT_GT(keptOutsideBodies(surf, {Point(0, 0, 0)}), 100);
+    }
+    {
+        TriSurface surf = box;
+        const std::vector<Point> centres{Point(-0.35, 0, 0), Point(0.35, 0, 0)};
+        appendSurface(surf, makeSphere(centres[0], r, 3, "bodyA"));
+        appendSurface(surf, makeSphere(centres[1], r, 3, "bodyB"));
+        EXPECT_GT(keptOutsideBodies(surf, centres), 100);
+    }
+}
+
 TEST(Octree, SameLeavesWithOneAndTwoThreads)
 {
     Quiet q;
