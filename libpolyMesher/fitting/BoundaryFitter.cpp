@@ -313,9 +313,12 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     if (options.assignPatches)
     {
         t.reset();
-        const std::vector<label> unused = assignPatchesFromSurface(mesh, surface);
+        std::vector<SparsePatch> sparse;
+        const std::vector<label> unused = assignPatchesFromSurface(mesh, surface, &sparse);
         if (!unused.empty())
             warning("fitBoundary: " + unusedPatchesMessage(surface.surface(), unused));
+        if (!sparse.empty())
+            warning("fitBoundary: " + sparsePatchesMessage(surface.surface(), sparse));
         if (renameDict) renameBoundary(mesh, *renameDict);
         demoteNonPlanarSymmetryPlanesWithWarning(mesh);
         info() << "    patches:";

@@ -1,6 +1,7 @@
 #include "fitting/PatchAssignment.hpp"
 
 #include <algorithm>
+#include <iomanip>
 #include <map>
 #include <sstream>
 
@@ -76,7 +77,8 @@ void regroupBoundary(PolyMesh& mesh, const std::vector<label>& facePatch,
     mesh.patches = std::move(kept);
 }
 
-std::vector<label> assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface)
+std::vector<label> assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface,
+                                            std::vector<SparsePatch>* sparse, double minCoverage)
 {
     const TriSurface& s = surface.surface();
     std::vector<Patch> patches;
@@ -98,6 +100,30 @@ std::vector<label> assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface
     for (label& p : fp) p = std::clamp<label>(p, 0, static_cast<label>(patches.size()) - 1);
     std::vector<char> used(patches.size(), 0);
     for (label p : fp) used[p] = 1;
+    if (sparse)
+    {
+        sparse->clear();
+        const label nI = mesh.nInternalFaces();
+        std::vector<double> meshArea(patches.size(), 0.0), surfaceArea(patches.size(), 0.0);
+        for (std::size_t b = 0; b < fp.size(); ++b)
+        {
+            Point cf;
+            Vector sf;
+            faceCentreAndArea(mesh.points, mesh.face(nI + static_cast<label>(b)), cf, sf);
+            meshArea[fp[b]] += sf.norm();
+        }
+        for (label t = 0; t < s.nTriangles(); ++t)
+        {
+            const label p = t < static_cast<label>(s.trianglePatch.size()) ? s.trianglePatch[t] : 0;
+            if (p >= 0 && p < static_cast<label>(patches.size())) surfaceArea[p] += s.area(t);
+        }
+        for (std::size_t p = 0; p < s.patches.size(); ++p)
+        {
+            if (!used[p] || surfaceArea[p] <= 0.0) continue;
+            const double covered = meshArea[p] / surfaceArea[p];
+            if (covered < minCoverage) sparse->push_back({static_cast<label>(p), covered});
+        }
+    }
     regroupBoundary(mesh, fp, patches);
     std::vector<label> unused;
     const std::vector<label> sizes = s.patchSizes();
@@ -122,6 +148,23 @@ std::string unusedPatchesMessage(const TriSurface& surface, const std::vector<la
     os << ". Such a part is smaller than the cells next to it, outside the meshed region, or "
           "open or zero-thickness with the fluid on both sides; refine there, check "
           "locationInMesh, or close the part";
+    return os.str();
+}
+
+std::string sparsePatchesMessage(const TriSurface& surface, const std::vector<SparsePatch>& sparse)
+{
+    if (sparse.empty()) return {};
+    std::ostringstream os;
+    os << sparse.size() << " surface patch" << (sparse.size() > 1 ? "es are" : " is")
+       << " mostly not in the mesh (boundary faces over the patch's area):";
+    constexpr std::size_t shown = 10;
+    for (std::size_t i = 0; i < std::min(shown, sparse.size()); ++i)
+        os << ' ' << surface.patches[sparse[i].patch].name << " (" << std::fixed
+           << std::setprecision(1) << 100.0 * sparse[i].covered << " %)";
+    if (sparse.size() > shown) os << " and " << sparse.size() - shown << " more";
+    os << ". Such a part is open or zero-thickness with the fluid on both sides (a baffle is "
+          "not made), lies mostly outside the meshed region or inside another part, or is "
+          "finer than the cells there; close or thicken it, or refine there";
     return os.str();
 }
 

@@ -30,10 +30,22 @@ void regroupBoundary(PolyMesh& mesh, const std::vector<label>& facePatch,
 // the surface patches that have triangles but got no boundary face (dropped, as empty
 // patches are): a part smaller than the cells there, outside the meshed region, or open
 // or zero-thickness inside it with the fluid on both sides. The user should hear of them.
-std::vector<label> assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface);
+// sparse, if given, gets the surface patches that did get faces but whose faces cover less
+// than minCoverage of the patch's area, with the fraction covered: a zero-thickness baffle in
+// the fluid keeps a few faces where it meets a wall, the rest of it is not in the mesh.
+struct SparsePatch
+{
+    label patch = 0;
+    double covered = 0.0; // boundary face area over the patch's surface area
+};
+std::vector<label> assignPatchesFromSurface(PolyMesh& mesh, const NearestSurface& surface,
+                                            std::vector<SparsePatch>* sparse = nullptr,
+                                            double minCoverage = 0.25);
 
 // The warning for those patches: their names and triangle counts, why, and what to do.
 std::string unusedPatchesMessage(const TriSurface& surface, const std::vector<label>& unused);
+// The warning for the sparse ones.
+std::string sparsePatchesMessage(const TriSurface& surface, const std::vector<SparsePatch>& sparse);
 
 struct PatchRename
 {

@@ -87,6 +87,38 @@ TEST(PatchAssignment, PatchesThatGotNoFaceAreReported)
     EXPECT_NE(message.find("zero-thickness"), std::string::npos) << message;
 }
 
+// A baffle that gets a few faces (where it meets the wall) but not its area is reported with
+// the fraction covered; a patch covered in full is not.
+TEST(PatchAssignment, SparselyCoveredPatchesAreReported)
+{
+    // The box's walls 0.05 beyond the block's faces; a large plate through the middle, its
+    // edge 0.01 from the block's xMax side: the row of that side's faces at z = 0 (and only
+    // those) is nearer to the plate than to the wall.
+    PolyMesh m = test::hexBlock(7, -1.0, 1.0);
+    TriSurface box = test::boxSurface(3, 1.05, false);
+    const label p0 = static_cast<label>(box.points.size());
+    for (const Point& q : {Point(-0.9, -0.9, 0.0), Point(0.99, -0.9, 0.0), Point(0.99, 0.9, 0.0),
+                           Point(-0.9, 0.9, 0.0)})
+        box.points.push_back(q);
+    const label plate = static_cast<label>(box.patches.size());
+    box.patches.push_back({"baffle", "wall"});
+    box.triangles.push_back({p0, p0 + 1, p0 + 2});
+    box.triangles.push_back({p0, p0 + 2, p0 + 3});
+    box.trianglePatch.push_back(plate);
+    box.trianglePatch.push_back(plate);
+    BruteForceNearest nearest(box);
+    std::vector<SparsePatch> sparse;
+    const std::vector<label> unused = assignPatchesFromSurface(m, nearest, &sparse);
+    EXPECT_TRUE(unused.empty());
+    ASSERT_EQ(sparse.size(), 1u);
+    EXPECT_EQ(sparse[0].patch, plate);
+    EXPECT_GT(sparse[0].covered, 0.0);
+    EXPECT_LT(sparse[0].covered, 0.25);
+    const std::string message = sparsePatchesMessage(box, sparse);
+    EXPECT_NE(message.find("baffle ("), std::string::npos) << message;
+    EXPECT_NE(message.find("zero-thickness"), std::string::npos) << message;
+}
+
 TEST(PatchAssignment, RenameWithRegexAndDefaults)
 {
     PolyMesh m = test::hexBlock(3, -1.0, 1.0);
