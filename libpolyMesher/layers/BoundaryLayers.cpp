@@ -10,6 +10,7 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "fitting/Orthogonaliser.hpp"
+#include "layers/OrthogonalityPolish.hpp"
 #include "layers/SurfaceOrthogonaliser.hpp"
 #include "quality/MeshGeometry.hpp"
 
@@ -1171,6 +1172,72 @@ PolyMesh insertBoundaryLayers(const PolyMesh& input, const BoundaryLayerSettings
             if (nBack == 0) break;
         }
     }
+    if (settings.polishRings >= 0)
+    {
+        // The prisms' points below the surface (each moving normal to its stack, so the
+        // layers keep their thicknesses) and the interior points within polishRings edges of
+        // the layer: a last pass on the sum of 1 - cos that checkMesh averages.
+        std::vector<char> onBoundary(out.nPoints(), 0), ring(out.nPoints(), 0);
+        for (label f = out.nInternalFaces(); f < out.nFaces(); ++f)
+        {
+            for (label v : out.face(f)) onBoundary[v] = 1;
+        }
+        std::vector<label> points;
+        std::vector<Vector> normals;
+        for (label v = 0; v < nP; ++v)
+        {
+            if (rank[v] >= 0) ring[v] = 1;
+        }
+        for (int r = 1; r <= settings.polishRings; ++r)
+        {
+            for (label f = 0; f < out.nFaces(); ++f)
+            {
+                auto fv = out.face(f);
+                const std::size_t n = fv.size();
+                for (std::size_t j = 0; j < n; ++j)
+                {
+                    const label a = fv[j], b = fv[(j + 1) % n];
+                    for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}})
+                    {
+                        if (x < nP && ring[x] == 0 && ring[y] == r)
+                            ring[x] = static_cast<char>(r + 1);
+                    }
+                }
+            }
+        }
+        for (label v = 0; v < nP; ++v)
+        {
+            if (ring[v] == 0 || onBoundary[v]) continue;
+            points.push_back(v);
+            normals.push_back(Vector::Zero());
+            if (rank[v] >= 0)
+            {
+                const Vector d = out.points[nP + rank[v] * nL + nL - 1] - out.points[v];
+                normals.back() = d / (d.norm() + VSMALL);
+            }
+        }
+        for (label i = 0; i < nLP; ++i)
+        {
+            const label v = layeredPoints[i];
+            const Vector d = out.points[nP + i * nL + nL - 1] - out.points[v];
+            for (label k = 1; k < nL; ++k)
+            {
+                const label q = nP + i * nL + (k - 1);
+                if (onBoundary[q]) continue;
+                points.push_back(q);
+                normals.push_back(d / (d.norm() + VSMALL));
+            }
+        }
+        OrthogonalityPolishSettings ps;
+        ps.maxNonOrthogonality = limitAngle;
+        ps.maxSkewness = maxSkewness;
+        const OrthogonalityPolishStats r = polishOrthogonality(out, points, normals, ps);
+        stats.nPolishPoints = r.nPoints;
+        stats.nPolishMoves = r.nMoves;
+        stats.polishSumBefore = r.sumBefore;
+        stats.polishSumAfter = r.sumAfter;
+        stats.polishSeconds = r.seconds;
+    }
     stats.seconds = timer.seconds();
     if (statsOut) *statsOut = stats;
     return out;
@@ -1199,6 +1266,12 @@ void printBoundaryLayerStats(const BoundaryLayerStats& s, std::ostream& os)
         os << "    " << s.nSpreadMoved
            << " interior points behind the layer take part of its move (" << s.nSpreadUndone
            << " put back)\n";
+    }
+    if (s.nPolishPoints > 0)
+    {
+        os << "    " << s.nPolishMoves << " moves of " << s.nPolishPoints
+           << " points near the layer for orthogonality, sum of 1 - cos " << s.polishSumBefore
+           << " -> " << s.polishSumAfter << "; " << s.polishSeconds << " s\n";
     }
     if (s.nSurfaceMoved + s.nSurfaceUndone > 0)
     {

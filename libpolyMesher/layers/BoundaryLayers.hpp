@@ -18,7 +18,9 @@
 // behind the layer (kept where the cells' checks pass and only if it lowers the changed
 // faces' non-orthogonality in all). Last, the cells behind the layer are orthogonalised (the
 // fitting's Orthogonaliser, prism points fixed); a face that comes out of it beyond the bound and
-// worse than before has the moved points of its cells put back.
+// worse than before has the moved points of its cells put back. Then the prisms' points below the
+// surface (normal to their stacks) and the interior points near the layer move to lower the sum
+// of 1 - cos itself (layers/OrthogonalityPolish), each move checked on the faces it changes.
 #pragma once
 
 #include <ostream>
@@ -74,6 +76,10 @@ struct BoundaryLayerSettings
     int spreadRings = 4;
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
+    // Last, the points of the prisms below the surface and the interior points within this
+    // many edges of the layer move to lower the sum of 1 - cos (layers/OrthogonalityPolish);
+    // -1: not at all.
+    int polishRings = 3;
     // Slide the layered boundary points within the surface first, for a surface mesh whose
     // edges are more orthogonal to their faces' centre lines (layers/SurfaceOrthogonaliser).
     bool orthogonaliseSurface = true;
@@ -114,6 +120,11 @@ struct BoundaryLayerStats
     label nSpreadUndone = 0;         // of them, put back by the cells' checks
     label nSurfaceMoved = 0;         // boundary points slid within the surface first
     label nSurfaceUndone = 0;        // of the slides, put back by the cells' checks
+    label nPolishPoints = 0;         // points the last orthogonality pass may move
+    label nPolishMoves = 0;          // moves it kept
+    double polishSumBefore = 0.0;    // 1 - cos summed over the internal faces
+    double polishSumAfter = 0.0;
+    double polishSeconds = 0.0;
     double surfaceNonOrthBefore = 0.0; // 2D average over the layered edges, degrees
     double surfaceNonOrthAfter = 0.0;
     double seconds = 0.0;

@@ -291,8 +291,10 @@ INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
 // at 91.4 -> 93.7 %) and the surface orthogonaliser before the layers (session 11: elbow
 // 7.43 -> 6.03 at 79.7 -> 86.5 %, sBend 6.06 -> 5.52 at 93.4 -> 93.5 %) and the layer's
 // inward move spread over the interior points behind it (session 12: elbow 6.03 -> 5.63,
-// sBend 5.52 -> 5.34, coverage the same). The averages' bounds sit between before and after,
-// so losing the gain fails; the coverage bounds catch a real loss of layers, not a face or two.
+// sBend 5.52 -> 5.34, coverage the same) and the last orthogonality pass on the points near
+// the layer (session 13: elbow 5.63 -> 4.36, socket 5.93 -> 4.38, sBend 5.34 -> 3.72, coverage
+// and maxima the same). The averages' bounds sit a little above what is reached, so losing
+// most of a gain fails; the coverage bounds catch a real loss of layers, not a face or two.
 struct LayeredBound
 {
     const char* name;
@@ -337,7 +339,8 @@ TEST_P(LayeredSharedCase, AverageNonOrthogonalityAndCoverage)
 }
 
 INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, LayeredSharedCase,
-                         ::testing::Values(LayeredBound{"elbow_90degree", 5.8, 0.86},
-                                           LayeredBound{"sBendOctree", 5.45, 0.93}),
+                         ::testing::Values(LayeredBound{"elbow_90degree", 4.5, 0.86},
+                                           LayeredBound{"socketOctree", 4.5, 0.88},
+                                           LayeredBound{"sBendOctree", 3.85, 0.93}),
                          [](const ::testing::TestParamInfo<LayeredBound>& i)
                          { return std::string(i.param.name); });

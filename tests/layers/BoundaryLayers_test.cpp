@@ -94,12 +94,13 @@ TEST(BoundaryLayers, ThicknessesGrowByTheRatioFromTheWall)
     BoundaryLayerSettings s = layersOn(box, 3, 1.5);
     s.thicknessFraction = 0.5;
     const PolyMesh m = insertBoundaryLayers(box, s);
-    // The point at the middle of the zMin face: its stack goes straight up in z.
+    // The point at the middle of the zMin face: its stack goes straight up in z (the last
+    // orthogonality pass may move its points sideways a little, never in depth).
     const Point mid(0.5, 0.5, 0.0);
     std::vector<double> z;
     for (const Point& p : m.points)
     {
-        if (std::abs(p.x() - 0.5) < 1e-12 && std::abs(p.y() - 0.5) < 1e-12 && p.z() < 0.3)
+        if (std::abs(p.x() - 0.5) < 1e-3 && std::abs(p.y() - 0.5) < 1e-3 && p.z() < 0.3)
         {
             z.push_back(p.z());
         }
@@ -195,8 +196,8 @@ TEST(BoundaryLayers, ShakenBoxLayersDoNotRaiseTheMaximumNonOrthogonality)
 }
 
 // A shaken box (interior points by 0.25 of a cell) with and without the inward move spread
-// over the interior points behind the layer, orthogonaliser off. With thin first cells (their
-// inner points at 0.6 of a cell from the wall, as a fitted boundary leaves them) the first
+// over the interior points behind the layer, orthogonaliser and polish off. With thin first cells
+// (their inner points at 0.6 of a cell from the wall, as a fitted boundary leaves them) the first
 // rings of interior points move (the farther, the less), the points past the last ring stay,
 // and the average non-orthogonality falls at the same stacks (10.66 -> 9.49). In a box of
 // cubes shaken by 0.3 of a cell, squeezing more cells costs more than the first ones gain
@@ -223,6 +224,7 @@ TEST(BoundaryLayers, SpreadingTheSqueezeLowersTheAverageNonOrthogonality)
         BoundaryLayerSettings spread = layersOn(box, 3, 1.2), plain = spread;
         plain.spreadRings = 0;
         spread.orthogonaliseBehind = plain.orthogonaliseBehind = false;
+        spread.polishRings = plain.polishRings = -1;
         ASSERT_EQ(spread.spreadRings, 4);
         BoundaryLayerStats sSpread, sPlain;
         const PolyMesh a = insertBoundaryLayers(box, spread, &sSpread);
@@ -259,6 +261,52 @@ TEST(BoundaryLayers, SpreadingTheSqueezeLowersTheAverageNonOrthogonality)
         }
         EXPECT_GT(moveNear, 0.0);
         EXPECT_EQ(moveFar, 0.0);
+    }
+}
+
+// The shaken box of the test above (thin first cells), layered with and without the last
+// orthogonality pass: the same stacks, a lower average, maxima no higher, every check passing,
+// the surface points where they were.
+TEST(BoundaryLayers, PolishLowersTheAverageWithinTheMaxima)
+{
+    const label n = 14;
+    const double h = 1.0 / n;
+    PolyMesh box = makeBoxMesh(n, n, n);
+    for (std::size_t i = 0; i < box.points.size(); ++i)
+    {
+        Point& p = box.points[i];
+        for (int c = 0; c < 3; ++c)
+        {
+            const bool onWall = std::abs(p[c]) < 1e-12 || std::abs(p[c] - 1.0) < 1e-12;
+            if (onWall) continue;
+            if (std::abs(p[c] - h) < 1e-9) p[c] = 0.6 * h;
+            if (std::abs(p[c] - (1.0 - h)) < 1e-9) p[c] = 1.0 - 0.6 * h;
+            p[c] += 0.25 * h * wobble(i, c);
+        }
+    }
+    BoundaryLayerSettings polish = layersOn(box, 3, 1.2), plain = polish;
+    plain.polishRings = -1;
+    ASSERT_EQ(polish.polishRings, 3);
+    BoundaryLayerStats sPolish, sPlain;
+    const PolyMesh a = insertBoundaryLayers(box, polish, &sPolish);
+    const PolyMesh b = insertBoundaryLayers(box, plain, &sPlain);
+    ASSERT_TRUE(sPolish.inserted && sPlain.inserted) << sPolish.reason << sPlain.reason;
+    EXPECT_EQ(sPolish.nLayeredFaces, sPlain.nLayeredFaces);
+    EXPECT_EQ(sPlain.nPolishPoints, 0);
+    EXPECT_GT(sPolish.nPolishMoves, 0);
+    EXPECT_LT(sPolish.polishSumAfter, sPolish.polishSumBefore);
+    const CheckMeshResults ra = checkMeshQuality(a), rb = checkMeshQuality(b);
+    std::cout << "    average non-orthogonality " << rb.avgNonOrth << " -> " << ra.avgNonOrth
+              << ", max " << rb.maxNonOrth << " -> " << ra.maxNonOrth << ", skewness "
+              << rb.maxSkewness << " -> " << ra.maxSkewness << std::endl;
+    EXPECT_LT(ra.avgNonOrth, rb.avgNonOrth - 0.5);
+    EXPECT_LE(ra.maxNonOrth, rb.maxNonOrth + 1e-9);
+    EXPECT_LE(ra.maxSkewness, rb.maxSkewness + 1e-9);
+    expectMeshOK(a);
+    ASSERT_EQ(a.nPoints(), b.nPoints());
+    for (label f = a.nInternalFaces(); f < a.nFaces(); ++f)
+    {
+        for (label v : a.face(f)) EXPECT_EQ(a.points[v], b.points[v]);
     }
 }
 
