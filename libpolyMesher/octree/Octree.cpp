@@ -1017,7 +1017,9 @@ label Octree::classify(bool verbose)
         }
         else
         {
-            std::vector<std::int8_t> vote(n, 0);
+            // Each leaf face on the surface votes by its area: the far field's coarse leaves
+            // would otherwise be outvoted by a refined body's many small ones.
+            std::vector<float> vote(n, 0.0f);
             parallelFor(
                 n,
                 [&](std::size_t a)
@@ -1054,9 +1056,9 @@ label Octree::classify(bool verbose)
                         if (bestCos < 0.0) --v;
                         if (bestCos > 0.0) ++v;
                     }
-                    vote[a] = std::int8_t(std::clamp(v, -6, 6));
+                    vote[a] = float(std::clamp(v, -6, 6) * 4.0 * half * half);
                 });
-            std::vector<std::int64_t> compVote(nComp, 0);
+            std::vector<double> compVote(nComp, 0.0);
             for (std::size_t a = 0; a < n; ++a)
                 if (comp[a] != noLabel) compVote[comp[a]] += vote[a];
             // Nesting depth of the regions: 0 reached from the root box, 1 enclosed by the
@@ -1082,17 +1084,13 @@ label Octree::classify(bool verbose)
                 std::sort(reached.begin(), reached.end());
                 front = std::move(reached);
             }
-            // The regions just inside the outermost surfaces are the domain (what a single
-            // closed region is, whatever its orientation); deeper ones follow the orientation,
-            // unless they border a kept region closer to the outside: a body whose normals
-            // point out of it, as CAD writes them, inside a far-field box whose normals point
-            // out of the domain would otherwise be meshed too (its wall inside the mesh).
-            std::int64_t nDeepDropped = 0, deepLeaves = 0, nFlippedKept = 0;
+            // The orientation chooses, but two neighbouring regions are never both kept (the
+            // surface between them would be inside the mesh): of such a pair the one deeper
+            // inside is not, as a body whose normals point out of it (as CAD writes them) in
+            // a far-field box whose normals point out of the domain is solid all the same.
+            std::int64_t nDeepDropped = 0, deepLeaves = 0;
             for (label c = 0; c < nComp; ++c)
-            {
-                selected[c] = !compOnBoundary[c] && (depth[c] == 1 || compVote[c] <= 0);
-                nFlippedKept += depth[c] == 1 && compVote[c] > 0;
-            }
+                selected[c] = !compOnBoundary[c] && compVote[c] <= 0.0;
             std::vector<label> byDepth;
             for (label c = 0; c < nComp; ++c)
                 if (depth[c] >= 2 && selected[c]) byDepth.push_back(c);
@@ -1100,15 +1098,14 @@ label Octree::classify(bool verbose)
                              [&](label a, label b) { return depth[a] < depth[b]; });
             for (label c : byDepth)
                 for (label e : next[c])
-                    if (selected[e] && depth[e] >= 0 && depth[e] < depth[c] && selected[c])
+                    if (selected[c] && selected[e] && depth[e] >= 0 && depth[e] < depth[c])
                     {
                         selected[c] = 0;
                         ++nDeepDropped;
                         deepLeaves += compSize[c];
                     }
             const bool warn = verbose && !regionWarningsGiven_;
-            regionWarningsGiven_ =
-                regionWarningsGiven_ || (verbose && (nDeepDropped > 0 || nFlippedKept > 0));
+            regionWarningsGiven_ = regionWarningsGiven_ || (verbose && nDeepDropped > 0);
             if (warn && nDeepDropped > 0)
             {
                 warning("octree: " + std::to_string(nDeepDropped) +
@@ -1117,13 +1114,6 @@ label Octree::classify(bool verbose)
                         " leaves), the surface round them facing as if they were part of it: "
                         "taken as solid bodies whose normals point out of them, not meshed (give "
                         "locationInMesh to choose the region)");
-            }
-            if (warn && nFlippedKept > 0)
-            {
-                warning("octree: the surface round " + std::to_string(nFlippedKept) +
-                        (nFlippedKept == 1 ? " region" : " regions") +
-                        " just inside the outermost surfaces faces mostly into them; meshed as "
-                        "the domain all the same (give locationInMesh to choose the region)");
             }
             if (std::none_of(selected.begin(), selected.end(), [](char s) { return s; }))
             {

@@ -12,10 +12,10 @@
 // positional writes only, so the result does not depend on the number of threads.
 //
 // Inside/outside without locationInMesh: the regions reached from the root box are
-// outside; one enclosed region is the domain; of several, the ones just inside the
-// outermost surfaces are the domain, and deeper ones follow the surface's orientation
-// (normals out of the domain) unless they border a kept region nearer the outside (a body
-// whose normals point out of it, as CAD writes them, is solid all the same).
+// outside; one enclosed region is the domain; of several, the surface's orientation
+// (normals out of the domain, the vote weighted by area) chooses, but of two neighbouring
+// regions both chosen the one deeper inside is not kept (a body whose normals point out of
+// it, as CAD writes them, inside a far-field box is solid all the same).
 #pragma once
 
 #include <array>
