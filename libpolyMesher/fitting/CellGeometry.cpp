@@ -320,27 +320,34 @@ void FittingGeometry::update(const PolyMesh& mesh, const MeshAddressing& addr,
         }
         else
             std::sort(dirtyCells_.begin(), dirtyCells_.end());
-        tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
-                          [&](std::size_t i)
-                          {
-                              const label c = dirtyCells_[i];
-                              for (label f : addr.cellFaces[c])
-                              {
-                                  if (mesh.owner[f] != c && cellMark_[mesh.owner[f]]) continue;
-                                  char moved = 0;
-                                  for (label v : mesh.face(f)) moved |= pointMark_[v];
-                                  if (moved)
-                                      faceCentreAndArea(points, mesh.face(f), faceCentres[f],
-                                                        faceAreas[f]);
-                              }
-                          });
-        tbb::parallel_for(std::size_t(0), dirtyCells_.size(),
-                          [&](std::size_t i)
-                          {
-                              const label c = dirtyCells_[i];
-                              cells[c] =
-                                  cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
-                          });
+        auto faces = [&](std::size_t i)
+        {
+            const label c = dirtyCells_[i];
+            for (label f : addr.cellFaces[c])
+            {
+                if (mesh.owner[f] != c && cellMark_[mesh.owner[f]]) continue;
+                char moved = 0;
+                for (label v : mesh.face(f)) moved |= pointMark_[v];
+                if (moved) faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]);
+            }
+        };
+        auto shape = [&](std::size_t i)
+        {
+            const label c = dirtyCells_[i];
+            cells[c] = cellShapeFromFaces(mesh, addr, points, faceCentres, faceAreas, c);
+        };
+        // Few cells (a single point's move: the worst faces' and the guards' many calls) in
+        // this thread: two parallel loops over a handful of cells cost more than the figures.
+        if (dirtyCells_.size() < 64)
+        {
+            for (std::size_t i = 0; i < dirtyCells_.size(); ++i) faces(i);
+            for (std::size_t i = 0; i < dirtyCells_.size(); ++i) shape(i);
+        }
+        else
+        {
+            tbb::parallel_for(std::size_t(0), dirtyCells_.size(), faces);
+            tbb::parallel_for(std::size_t(0), dirtyCells_.size(), shape);
+        }
         for (label c : dirtyCells_) cellMark_[c] = 0;
     }
     for (label p : movedPoints) pointMark_[p] = 0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -282,6 +283,15 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<char> cellMark;
     std::vector<label> refreshCells;
     const std::size_t maxRefresh = activeCells.size() / 4;
+    // Cells holding a point that was asked to move in the last iteration. A point none of
+    // whose cells is one stayed then and reads the same figures now (its cells' centres and
+    // volumes, its boundary neighbours, its own position and state): it stays again, with
+    // no proposal worked out. A bit per cell: the smoother's whole-band moves hold the
+    // fitting's memory peak on a large mesh.
+    // Allocated before the iterations' large buffers: a small block taken between them
+    // kept the heap from shrinking (2 MiB more peak on the scaled elbow).
+    std::vector<std::uint64_t> cellMoved((std::size_t(mesh.nCells()) + 63) / 64, 0);
+    auto movedCell = [&](label c) { return (cellMoved[c >> 6] >> (c & 63)) & 1; };
     for (int it = 0; it < options.nIterations; ++it)
     {
         if (it == 0)
@@ -306,7 +316,20 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
             const std::size_t n = std::min(chunk, nActive - c0);
             tbb::parallel_for(std::size_t(0), n,
                               [&](std::size_t i)
-                              { chunkTrial[i] = proposal(activePoint(c0 + i)); });
+                              {
+                                  const label p = activePoint(c0 + i);
+                                  if (it > 0)
+                                  {
+                                      bool around = false;
+                                      for (label c : addr.pointCells[p]) around |= movedCell(c);
+                                      if (!around)
+                                      {
+                                          chunkTrial[i] = mesh.points[p];
+                                          return;
+                                      }
+                                  }
+                                  chunkTrial[i] = proposal(p);
+                              });
             const std::size_t base = movers.size();
             compactInOrder(
                 n, [&](std::size_t i) { return chunkTrial[i] != mesh.points[activePoint(c0 + i)]; },
@@ -394,6 +417,19 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         res.nMoved += nMoved;
         res.nRejected += nUndo;
         if (nMoved == 0) break;
+        // Every point SafeMove or the undos touched this iteration is one of the movers.
+        std::fill(cellMoved.begin(), cellMoved.end(), 0);
+        tbb::parallel_for(std::size_t(0), movers.size(),
+                          [&](std::size_t k)
+                          {
+                              for (label c : addr.pointCells[movers[k]])
+                              {
+                                  const std::uint64_t bit = std::uint64_t(1) << (c & 63);
+                                  std::atomic_ref<std::uint64_t> word(cellMoved[c >> 6]);
+                                  if (!(word.load(std::memory_order_relaxed) & bit))
+                                      word.fetch_or(bit, std::memory_order_relaxed);
+                              }
+                          });
     }
     return res;
 }

@@ -536,6 +536,7 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
         Point to;
     };
     std::vector<Outcome> outcomes;
+    std::vector<label> levelMoved;
     std::vector<label> byLevel, levelStart;
     auto findLevels = [&](const std::vector<label>& pts)
     {
@@ -591,6 +592,7 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                                       o.n = run(workers.local(), pts, byLevel[first + i], lowerMax,
                                                 o.to);
                                   });
+                levelMoved.clear();
                 for (label i = 0; i < n; ++i)
                 {
                     if (outcomes[i].n == 0) continue;
@@ -601,9 +603,11 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
                     if (moved) (*moved)[ip] = 1;
                     geom.recordStart(p, mesh.points[p]);
                     mesh.points[p] = outcomes[i].to;
-                    const label movedPoint[1] = {p};
-                    geom.update(mesh, addr, movedPoint);
+                    levelMoved.push_back(p);
                 }
+                // The figures are those of the positions alone: one update for the level's
+                // moves (one per move was a serial share of the step).
+                geom.update(mesh, addr, levelMoved);
             }
             if (nMovedSweep == 0) break;
         }
