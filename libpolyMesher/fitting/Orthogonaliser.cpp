@@ -1,6 +1,7 @@
 #include "fitting/Orthogonaliser.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -356,14 +357,19 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     }
     // Points that may move: free, and with a cell that is not orthogonal already.
     std::vector<label> active;
-    for (label p = 0; p < nP; ++p)
-    {
-        if (!fixed.empty() && fixed[p]) continue;
-        if (addr.isBoundaryPoint[p] && !slide) continue;
-        bool bad = false;
-        for (label c : addr.pointCells[p]) bad = bad || worstCos[c] < activeCos;
-        if (bad) active.push_back(p);
-    }
+    compactInOrder(
+        std::size_t(nP),
+        [&](std::size_t i)
+        {
+            const label p = static_cast<label>(i);
+            if (!fixed.empty() && fixed[p]) return false;
+            if (addr.isBoundaryPoint[p] && !slide) return false;
+            bool bad = false;
+            for (label c : addr.pointCells[p]) bad = bad || worstCos[c] < activeCos;
+            return bad;
+        },
+        [&](std::size_t n) { active.resize(n); },
+        [&](std::size_t i, std::size_t k) { active[k] = static_cast<label>(i); });
     res.nActivePoints = static_cast<label>(active.size());
     const double minMove3 = options.minMove * options.minMove * options.minMove;
     // Per moving point (index into active), not per mesh point: the fitting's memory
@@ -394,6 +400,28 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     auto cellsAround = [&](const std::vector<label>& points, std::vector<label>& cells)
     {
         cells.clear();
+        // A whole-mesh iteration's movers: marked in parallel (each writer stores the same 1)
+        // and read off in cell order, in parallel too (this was a serial pass over every
+        // mover's cells per iteration).
+        if (points.size() * 4 > std::size_t(nP))
+        {
+            tbb::parallel_for(std::size_t(0), points.size(),
+                              [&](std::size_t i)
+                              {
+                                  for (label c : addr.pointCells[points[i]])
+                                      std::atomic_ref<char>(cellMark[c]).store(
+                                          1, std::memory_order_relaxed);
+                              });
+            compactInOrder(
+                std::size_t(nC), [&](std::size_t c) { return cellMark[c] != 0; },
+                [&](std::size_t n) { cells.resize(n); },
+                [&](std::size_t c, std::size_t k)
+                {
+                    cells[k] = static_cast<label>(c);
+                    cellMark[c] = 0;
+                });
+            return;
+        }
         for (label p : points)
         {
             for (label c : addr.pointCells[p])
