@@ -405,13 +405,13 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         // mover's cells per iteration).
         if (points.size() * 4 > std::size_t(nP))
         {
-            tbb::parallel_for(std::size_t(0), points.size(),
-                              [&](std::size_t i)
-                              {
-                                  for (label c : addr.pointCells[points[i]])
-                                      std::atomic_ref<char>(cellMark[c]).store(
-                                          1, std::memory_order_relaxed);
-                              });
+            tbb::parallel_for(
+                std::size_t(0), points.size(),
+                [&](std::size_t i)
+                {
+                    for (label c : addr.pointCells[points[i]])
+                        std::atomic_ref<char>(cellMark[c]).store(1, std::memory_order_relaxed);
+                });
             compactInOrder(
                 std::size_t(nC), [&](std::size_t c) { return cellMark[c] != 0; },
                 [&](std::size_t n) { cells.resize(n); },
