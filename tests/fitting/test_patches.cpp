@@ -10,6 +10,22 @@ using namespace pm;
 
 namespace
 {
+// Appends the plate z = 0, x in [x0, x1], |y| <= halfY (two triangles) as patch "baffle".
+label addBaffle(TriSurface& s, double x0, double x1, double halfY)
+{
+    const label p0 = static_cast<label>(s.points.size());
+    for (const Point& q : {Point(x0, -halfY, 0.0), Point(x1, -halfY, 0.0), Point(x1, halfY, 0.0),
+                           Point(x0, halfY, 0.0)})
+        s.points.push_back(q);
+    const label plate = static_cast<label>(s.patches.size());
+    s.patches.push_back({"baffle", "wall"});
+    s.triangles.push_back({p0, p0 + 1, p0 + 2});
+    s.triangles.push_back({p0, p0 + 2, p0 + 3});
+    s.trianglePatch.push_back(plate);
+    s.trianglePatch.push_back(plate);
+    return plate;
+}
+
 // Boundary faces of each patch, with their outward normal direction.
 void expectSidesMatch(const PolyMesh& m)
 {
@@ -68,16 +84,7 @@ TEST(PatchAssignment, PatchesThatGotNoFaceAreReported)
 {
     PolyMesh m = test::hexBlock(4, -1.0, 1.0);
     TriSurface box = test::boxSurface(3, 1.0, false);
-    const label p0 = static_cast<label>(box.points.size());
-    for (const Point& q : {Point(-0.2, -0.2, 0.0), Point(0.2, -0.2, 0.0), Point(0.2, 0.2, 0.0),
-                           Point(-0.2, 0.2, 0.0)})
-        box.points.push_back(q);
-    const label plate = static_cast<label>(box.patches.size());
-    box.patches.push_back({"baffle", "wall"});
-    box.triangles.push_back({p0, p0 + 1, p0 + 2});
-    box.triangles.push_back({p0, p0 + 2, p0 + 3});
-    box.trianglePatch.push_back(plate);
-    box.trianglePatch.push_back(plate);
+    const label plate = addBaffle(box, -0.2, 0.2, 0.2);
     BruteForceNearest nearest(box);
     const std::vector<label> unused = assignPatchesFromSurface(m, nearest);
     ASSERT_EQ(unused, std::vector<label>{plate});
@@ -96,16 +103,7 @@ TEST(PatchAssignment, SparselyCoveredPatchesAreReported)
     // those) is nearer to the plate than to the wall.
     PolyMesh m = test::hexBlock(7, -1.0, 1.0);
     TriSurface box = test::boxSurface(3, 1.05, false);
-    const label p0 = static_cast<label>(box.points.size());
-    for (const Point& q : {Point(-0.9, -0.9, 0.0), Point(0.99, -0.9, 0.0), Point(0.99, 0.9, 0.0),
-                           Point(-0.9, 0.9, 0.0)})
-        box.points.push_back(q);
-    const label plate = static_cast<label>(box.patches.size());
-    box.patches.push_back({"baffle", "wall"});
-    box.triangles.push_back({p0, p0 + 1, p0 + 2});
-    box.triangles.push_back({p0, p0 + 2, p0 + 3});
-    box.trianglePatch.push_back(plate);
-    box.trianglePatch.push_back(plate);
+    const label plate = addBaffle(box, -0.9, 0.99, 0.9);
     BruteForceNearest nearest(box);
     std::vector<SparsePatch> sparse;
     const std::vector<label> unused = assignPatchesFromSurface(m, nearest, &sparse);

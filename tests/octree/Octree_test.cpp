@@ -87,6 +87,27 @@ int worstLevelJumpByProbing(const Octree& t)
     }
     return worst;
 }
+// The inside leaves of surf's octree (cell size 0.5, 0.2 at the surface): their number, or -1
+// if one lies within radius r of a body centre, -2 if one lies beyond the far field [-2, 2]^3.
+label insideLeavesOutsideBodies(const TriSurface& surf, const std::vector<Point>& centres, double r)
+{
+    OctreeSettings s = basicSettings(0.5);
+    s.boundaryCellSize = 0.2;
+    Octree t(surf, s);
+    t.build();
+    const OctreeLeaves kept = t.keptLeaves();
+    label nInside = 0;
+    for (label a = 0; a < kept.size(); ++a)
+    {
+        if (kept.status[a] != LeafStatus::inside) continue;
+        ++nInside;
+        const Point c = kept.leafBox(kept.leaves[a]).centre();
+        for (const Point& b : centres)
+            if ((c - b).norm() <= r) return -1;
+        if (c.cwiseAbs().maxCoeff() >= 2.0) return -2;
+    }
+    return nInside;
+}
 } // namespace
 
 TEST(Octree, LevelForCellSizeFollowsCfMesh)
@@ -256,21 +277,10 @@ TEST(Octree, ExternalFlowKeepsTheRegionBetweenBodyAndFarField)
     TriSurface body = makeSphere(Point(0, 0, 0), 0.7, 3, "body");
     flipAll(body); // normals out of the fluid, into the body
     appendSurface(surf, body);
+    // -1: an inside leaf in the body, -2: one beyond the far field.
+    EXPECT_GT(insideLeavesOutsideBodies(surf, {Point(0, 0, 0)}, 0.7), 100);
     OctreeSettings s = basicSettings(0.5);
     s.boundaryCellSize = 0.2;
-    Octree t(surf, s);
-    t.build();
-    const OctreeLeaves kept = t.keptLeaves();
-    label nInside = 0;
-    for (label a = 0; a < kept.size(); ++a)
-    {
-        if (kept.status[a] != LeafStatus::inside) continue;
-        ++nInside;
-        const Point c = kept.leafBox(kept.leaves[a]).centre();
-        ASSERT_GT(c.norm(), 0.7) << "inside leaf in the body";
-        ASSERT_LT(c.cwiseAbs().maxCoeff(), 2.0) << "inside leaf beyond the far field";
-    }
-    EXPECT_GT(nInside, 100);
 
     // locationInMesh picks the body's inside instead.
     s.locationInMesh = Point(0.05, 0.02, 0.01);
@@ -296,37 +306,18 @@ TEST(Octree, BodiesFacingEitherWayInAFarFieldAreNotMeshed)
 {
     Quiet q;
     const double r = 0.7;
-    auto keptOutsideBodies = [&](TriSurface surf, const std::vector<Point>& centres)
-    {
-        OctreeSettings s = basicSettings(0.5);
-        s.boundaryCellSize = 0.2;
-        Octree t(surf, s);
-        t.build();
-        const OctreeLeaves kept = t.keptLeaves();
-        label nInside = 0;
-        for (label a = 0; a < kept.size(); ++a)
-        {
-            if (kept.status[a] != LeafStatus::inside) continue;
-            ++nInside;
-            const Point c = kept.leafBox(kept.leaves[a]).centre();
-            for (const Point& b : centres)
-                if ((c - b).norm() < r - 0.1) return label(-1); // a leaf inside a body
-            if (c.cwiseAbs().maxCoeff() > 2.0) return label(-2);
-        }
-        return nInside;
-    };
     const TriSurface box = makeBox(Point(-2, -2, -2), Point(2, 2, 2), 2, "farField");
     {
         TriSurface surf = box;
         appendSurface(surf, makeSphere(Point(0, 0, 0), r, 3, "body"));
-        EXPECT_GT(keptOutsideBodies(surf, {Point(0, 0, 0)}), 100);
+        EXPECT_GT(insideLeavesOutsideBodies(surf, {Point(0, 0, 0)}, r), 100);
     }
     {
         TriSurface surf = box;
         const std::vector<Point> centres{Point(-0.35, 0, 0), Point(0.35, 0, 0)};
         appendSurface(surf, makeSphere(centres[0], r, 3, "bodyA"));
         appendSurface(surf, makeSphere(centres[1], r, 3, "bodyB"));
-        EXPECT_GT(keptOutsideBodies(surf, centres), 100);
+        EXPECT_GT(insideLeavesOutsideBodies(surf, centres, r), 100);
     }
 }
 
