@@ -122,6 +122,46 @@ void internalFaceFigures(const PolyMesh& m, const CellFaceAddressing& cells,
                       });
 }
 
+// Per point, whether it is on a boundary face.
+std::vector<char> boundaryPoints(const PolyMesh& m)
+{
+    std::vector<char> on(m.nPoints(), 0);
+    for (label f = m.nInternalFaces(); f < m.nFaces(); ++f)
+    {
+        for (label v : m.face(f)) on[v] = 1;
+    }
+    return on;
+}
+
+// Per point, its distance in mesh edges from the seed points (0 for a seed) up to nRings, -1
+// farther; a blocked point that is not a seed is never reached, nor passed through.
+std::vector<signed char> edgeRings(const PolyMesh& m, const std::vector<char>& seed,
+                                   const std::vector<char>& blocked, int nRings)
+{
+    std::vector<signed char> ring(m.nPoints(), -1);
+    for (label v = 0; v < m.nPoints(); ++v)
+        if (v < static_cast<label>(seed.size()) && seed[v]) ring[v] = 0;
+    auto isBlocked = [&](label v) { return v >= static_cast<label>(blocked.size()) || blocked[v]; };
+    for (int r = 1; r <= nRings; ++r)
+    {
+        for (label f = 0; f < m.nFaces(); ++f)
+        {
+            auto fv = m.face(f);
+            const std::size_t n = fv.size();
+            for (std::size_t j = 0; j < n; ++j)
+            {
+                const label a = fv[j], b = fv[(j + 1) % n];
+                for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, a}})
+                {
+                    if (ring[p] < 0 && ring[q] == r - 1 && !isBlocked(p))
+                        ring[p] = static_cast<signed char>(r);
+                }
+            }
+        }
+    }
+    return ring;
+}
+
 // Spreads the inward move of the layered points (rank >= 0; their innermost points keep
 // their indices in out) over nRings rings of interior points (on no boundary face) behind
 // them, by mesh edges: each ring point moves by the average of its neighbours' moves,
@@ -136,35 +176,16 @@ std::pair<label, label> spreadSqueeze(PolyMesh& out, const PolyMesh& mesh,
                                       double maxSkewness)
 {
     const label nP = mesh.nPoints();
-    std::vector<char> onBoundary(nP, 0), ring(nP, 0);
-    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
-    {
-        for (label v : mesh.face(f)) onBoundary[v] = 1;
-    }
+    std::vector<char> seed(nP, 0);
+    for (label v = 0; v < nP; ++v) seed[v] = rank[v] >= 0;
     std::vector<label> ringPoints;
-    for (int r = 1; r <= nRings; ++r)
     {
-        auto isSource = [&](label q) { return r == 1 ? rank[q] >= 0 : ring[q] == r - 1; };
-        for (label f = 0; f < mesh.nFaces(); ++f)
-        {
-            auto fv = mesh.face(f);
-            const std::size_t n = fv.size();
-            for (std::size_t j = 0; j < n; ++j)
-            {
-                const label a = fv[j], b = fv[(j + 1) % n];
-                for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, a}})
-                {
-                    if (ring[p] != 0 || onBoundary[p] || rank[p] >= 0 || !isSource(q)) continue;
-                    ring[p] = static_cast<char>(r);
-                    ringPoints.push_back(p);
-                }
-            }
-        }
+        const std::vector<signed char> ring = edgeRings(mesh, seed, boundaryPoints(mesh), nRings);
+        for (label v = 0; v < nP; ++v)
+            if (ring[v] > 0) ringPoints.push_back(v);
     }
-    std::vector<char>().swap(onBoundary);
-    std::vector<char>().swap(ring);
+    std::vector<char>().swap(seed);
     if (ringPoints.empty()) return {0, 0};
-    std::sort(ringPoints.begin(), ringPoints.end());
     std::vector<label> index(nP, -1);
     for (std::size_t i = 0; i < ringPoints.size(); ++i)
         index[ringPoints[i]] = static_cast<label>(i);
@@ -1177,37 +1198,17 @@ PolyMesh insertBoundaryLayers(const PolyMesh& input, const BoundaryLayerSettings
         // The prisms' points below the surface (each moving normal to its stack, so the
         // layers keep their thicknesses) and the interior points within polishRings edges of
         // the layer: a last pass on the sum of 1 - cos that checkMesh averages.
-        std::vector<char> onBoundary(out.nPoints(), 0), ring(out.nPoints(), 0);
-        for (label f = out.nInternalFaces(); f < out.nFaces(); ++f)
-        {
-            for (label v : out.face(f)) onBoundary[v] = 1;
-        }
+        const std::vector<char> onBoundary = boundaryPoints(out);
         std::vector<label> points;
         std::vector<Vector> normals;
+        std::vector<char> seed(nP, 0);
+        for (label v = 0; v < nP; ++v) seed[v] = rank[v] >= 0;
+        // Through the input's points only (the prisms' points are not rings).
+        const std::vector<signed char> ring =
+            edgeRings(out, seed, std::vector<char>(nP, 0), settings.polishRings);
         for (label v = 0; v < nP; ++v)
         {
-            if (rank[v] >= 0) ring[v] = 1;
-        }
-        for (int r = 1; r <= settings.polishRings; ++r)
-        {
-            for (label f = 0; f < out.nFaces(); ++f)
-            {
-                auto fv = out.face(f);
-                const std::size_t n = fv.size();
-                for (std::size_t j = 0; j < n; ++j)
-                {
-                    const label a = fv[j], b = fv[(j + 1) % n];
-                    for (const auto& [x, y] : {std::pair{a, b}, std::pair{b, a}})
-                    {
-                        if (x < nP && ring[x] == 0 && ring[y] == r)
-                            ring[x] = static_cast<char>(r + 1);
-                    }
-                }
-            }
-        }
-        for (label v = 0; v < nP; ++v)
-        {
-            if (ring[v] == 0 || onBoundary[v]) continue;
+            if (ring[v] < 0 || onBoundary[v]) continue;
             points.push_back(v);
             normals.push_back(Vector::Zero());
             if (rank[v] >= 0)
