@@ -1,1 +1,1 @@
-pm_module(fitting DEPENDS core geometry mesh surface LIBS TBB::tbb)
+pm_module(fitting DEPENDS core geometry mesh quality surface LIBS TBB::tbb)

@@ -10,7 +10,7 @@
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "fitting/Orthogonaliser.hpp"
-#include "layers/OrthogonalityPolish.hpp"
+#include "fitting/OrthogonalityPolish.hpp"
 #include "layers/SurfaceOrthogonaliser.hpp"
 #include "quality/MeshGeometry.hpp"
 
@@ -131,35 +131,6 @@ std::vector<char> boundaryPoints(const PolyMesh& m)
         for (label v : m.face(f)) on[v] = 1;
     }
     return on;
-}
-
-// Per point, its distance in mesh edges from the seed points (0 for a seed) up to nRings, -1
-// farther; a blocked point that is not a seed is never reached, nor passed through.
-std::vector<signed char> edgeRings(const PolyMesh& m, const std::vector<char>& seed,
-                                   const std::vector<char>& blocked, int nRings)
-{
-    std::vector<signed char> ring(m.nPoints(), -1);
-    for (label v = 0; v < m.nPoints(); ++v)
-        if (v < static_cast<label>(seed.size()) && seed[v]) ring[v] = 0;
-    auto isBlocked = [&](label v) { return v >= static_cast<label>(blocked.size()) || blocked[v]; };
-    for (int r = 1; r <= nRings; ++r)
-    {
-        for (label f = 0; f < m.nFaces(); ++f)
-        {
-            auto fv = m.face(f);
-            const std::size_t n = fv.size();
-            for (std::size_t j = 0; j < n; ++j)
-            {
-                const label a = fv[j], b = fv[(j + 1) % n];
-                for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, a}})
-                {
-                    if (ring[p] < 0 && ring[q] == r - 1 && !isBlocked(p))
-                        ring[p] = static_cast<signed char>(r);
-                }
-            }
-        }
-    }
-    return ring;
 }
 
 // Spreads the inward move of the layered points (rank >= 0; their innermost points keep

@@ -20,7 +20,7 @@
 // fitting's Orthogonaliser, prism points fixed); a face that comes out of it beyond the bound and
 // worse than before has the moved points of its cells put back. Then the prisms' points below the
 // surface (normal to their stacks) and the interior points near the layer move to lower the sum
-// of 1 - cos itself (layers/OrthogonalityPolish), each move checked on the faces it changes.
+// of 1 - cos itself (fitting/OrthogonalityPolish), each move checked on the faces it changes.
 #pragma once
 
 #include <ostream>
@@ -77,7 +77,7 @@ struct BoundaryLayerSettings
     // Lower the non-orthogonality of the cells behind the layer after the insertion.
     bool orthogonaliseBehind = true;
     // Last, the points of the prisms below the surface and the interior points within this
-    // many edges of the layer move to lower the sum of 1 - cos (layers/OrthogonalityPolish);
+    // many edges of the layer move to lower the sum of 1 - cos (fitting/OrthogonalityPolish);
     // -1: not at all.
     int polishRings = 3;
     // Slide the layered boundary points within the surface first, for a surface mesh whose

@@ -8,7 +8,7 @@
 
 #include <tbb/global_control.h>
 
-#include "layers/OrthogonalityPolish.hpp"
+#include "fitting/OrthogonalityPolish.hpp"
 #include "mesh/MeshBuilders.hpp"
 #include "quality/MeshQuality.hpp"
 
@@ -60,7 +60,7 @@ std::vector<label> interiorPoints(const PolyMesh& m)
 }
 } // namespace
 
-TEST(LayerOrthogonalityPolish, ShakenBoxGetsMoreOrthogonalWithinTheMaxima)
+TEST(OrthogonalityPolish, ShakenBoxGetsMoreOrthogonalWithinTheMaxima)
 {
     const PolyMesh box = shakenBox(8, 0.3);
     const CheckMeshResults before = checkMeshQuality(box);
@@ -90,7 +90,7 @@ TEST(LayerOrthogonalityPolish, ShakenBoxGetsMoreOrthogonalWithinTheMaxima)
     }
 }
 
-TEST(LayerOrthogonalityPolish, HeldPointsStayInTheirPlaneAndOthersStay)
+TEST(OrthogonalityPolish, HeldPointsStayInTheirPlaneAndOthersStay)
 {
     const PolyMesh box = shakenBox(6, 0.3);
     PolyMesh m = box;
@@ -119,7 +119,7 @@ TEST(LayerOrthogonalityPolish, HeldPointsStayInTheirPlaneAndOthersStay)
     EXPECT_GT(moved, 0);
 }
 
-TEST(LayerOrthogonalityPolish, SameResultWithOneAndTwoThreads)
+TEST(OrthogonalityPolish, SameResultWithOneAndTwoThreads)
 {
     const PolyMesh box = shakenBox(9, 0.3);
     const std::vector<label> points = interiorPoints(box);

@@ -6,7 +6,9 @@
 // centres (the face between a layer's innermost prism and the cell behind: none of its points
 // may move far, but the cell's other points move its centre). A move is kept only if every
 // face of the point's cells keeps positive pyramids and stays within the bounds (or no worse
-// than it was, and not beyond the mesh's worst face either, so the maxima do not rise).
+// than it was, and not beyond the worst face it reads either, so the maxima do not rise).
+// It reads and keeps the geometry of the listed points' cells and their face neighbours
+// only: its memory follows the points, not the mesh.
 // Points whose moves cannot touch each other's figures are tried at the same time, in groups
 // fixed by the point order: the result does not depend on the thread count.
 #pragma once
@@ -31,13 +33,24 @@ struct OrthogonalityPolishSettings
     // no worse.
     double maxNonOrthogonality = 50.0;
     double maxSkewness = 3.0;
+    // Only points with a cell that has a face above this angle (degrees) are tried (0: all):
+    // the faces below it carry little of the sum, and trying a point is what the polish
+    // costs.
+    double minAngle = 0.0;
+    // A move must leave every tet of its cells' decomposition (centre, face centre, face
+    // edge) positive, as the fitting keeps them (a cell with one not positive then keeps its
+    // points). Off for the layers: their prisms already have some, and checkMesh does not
+    // count them.
+    bool positiveTets = false;
 };
 
 struct OrthogonalityPolishStats
 {
     label nPoints = 0;                      // that may move
+    label nTried = 0;                       // of them, above minAngle
     label nMoves = 0;                       // moves kept, over all sweeps
-    double sumBefore = 0.0, sumAfter = 0.0; // of 1 - cos over the internal faces
+    label nFaces = 0;                       // internal faces of the listed points' cells
+    double sumBefore = 0.0, sumAfter = 0.0; // of 1 - cos over those faces
     double seconds = 0.0;
 };
 
@@ -46,4 +59,9 @@ struct OrthogonalityPolishStats
 OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<label>& points,
                                              const std::vector<Vector>& keepNormal,
                                              const OrthogonalityPolishSettings& settings = {});
+
+// Per point, its distance in mesh edges from the seed points (0 for a seed) up to nRings, -1
+// farther; a blocked point that is not a seed is never reached, nor passed through.
+std::vector<signed char> edgeRings(const PolyMesh& m, const std::vector<char>& seed,
+                                   const std::vector<char>& blocked, int nRings);
 } // namespace pm
