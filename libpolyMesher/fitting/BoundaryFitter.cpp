@@ -1,5 +1,7 @@
 #include "fitting/BoundaryFitter.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <iomanip>
 #include <optional>
@@ -223,6 +225,52 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
 }
 } // namespace
 
+namespace
+{
+// The polish over the fitted mesh's interior points near the boundary; the points it moves
+// go in the template journal (the fallback to the template puts them back).
+void polishFitted(PolyMesh& mesh, const BoundaryFitterOptions& options, BoundaryFitterResult& res)
+{
+    const label nP = mesh.nPoints();
+    std::vector<label> points;
+    {
+        std::vector<char> onBoundary(nP, 0);
+        for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
+        {
+            for (label v : mesh.face(f)) onBoundary[v] = 1;
+        }
+        const std::vector<signed char> ring =
+            edgeRings(mesh, onBoundary, std::vector<char>(nP, 0), options.polishRings);
+        for (label v = 0; v < nP; ++v)
+            if (ring[v] > 0) points.push_back(v);
+    }
+    std::vector<Point> before(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) before[i] = mesh.points[points[i]];
+    OrthogonalityPolishSettings ps = options.polishSettings;
+    ps.maxNonOrthogonality = std::min(ps.maxNonOrthogonality, options.guard.maxNonOrtho);
+    ps.maxSkewness = std::min(ps.maxSkewness, options.guard.maxSkewness);
+    res.polish =
+        polishOrthogonality(mesh, points, std::vector<Vector>(points.size(), Vector::Zero()), ps);
+    if (options.templateJournal)
+    {
+        for (std::size_t i = 0; i < points.size(); ++i)
+            if (mesh.points[points[i]] != before[i])
+                options.templateJournal->record(points[i], before[i]);
+    }
+    const OrthogonalityPolishStats& r = res.polish;
+    auto degrees = [&](double sum)
+    { return std::acos(1.0 - sum / std::max<label>(1, r.nFaces)) * 180.0 / pi; };
+    info() << "    orthogonality polish: " << r.nMoves << " moves of " << r.nTried << " of "
+           << r.nPoints << " interior points within " << options.polishRings
+           << " edges of the boundary (those with a face above " << ps.minAngle
+           << " degrees around them); their cells' " << r.nFaces
+           << " internal faces: sum of 1 - cos " << r.sumBefore << " -> " << r.sumAfter
+           << ", average " << std::fixed << std::setprecision(2) << degrees(r.sumBefore) << " -> "
+           << degrees(r.sumAfter) << " degrees; " << r.seconds << " s\n"
+           << std::defaultfloat << std::setprecision(6);
+}
+} // namespace
+
 BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                                  const BoundaryFitterOptions& options, const Dictionary* renameDict)
 {
@@ -306,6 +354,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         res.nBandCells = mesh.nCells();
         res.merges = res.features.merges;
     }
+    if (options.polish) polishFitted(mesh, options, res);
     // The points merged away at reflex nodes are used by no face now.
     if (!res.merges.empty()) res.removedPoints = removeUnusedPoints(mesh);
 

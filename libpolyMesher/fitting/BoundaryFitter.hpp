@@ -11,6 +11,7 @@
 #include "fitting/FeatureCapture.hpp"
 #include "fitting/NearestSurface.hpp"
 #include "fitting/Orthogonaliser.hpp"
+#include "fitting/OrthogonalityPolish.hpp"
 #include "fitting/Projection.hpp"
 #include "fitting/QualityGuard.hpp"
 #include "fitting/Reprojection.hpp"
@@ -30,6 +31,16 @@ inline SmootherOptions finalSmoothing()
     s.relax = 0.5;
     s.smoothBoundary = true;
     s.qualityGuardAngle = 0.0;
+    return s;
+}
+
+// The fitting's polish: points with a face above 10 degrees around them, 4 sweeps, the
+// decomposition tets kept positive.
+inline OrthogonalityPolishSettings fittingPolishSettings()
+{
+    OrthogonalityPolishSettings s;
+    s.minAngle = 10.0;
+    s.positiveTets = true;
     return s;
 }
 
@@ -55,6 +66,15 @@ struct BoundaryFitterOptions
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;
+    // Then, on the whole mesh, the interior points within polishRings edges of the boundary
+    // move down the gradient of the sum of 1 - cos that checkMesh averages
+    // (OrthogonalityPolish, within the guard's bounds and the mesh's worst). The fitted
+    // mesh's internal faces at the boundary cells carry most of that sum (elbow: 70 %),
+    // which the orthogonaliser's ideal planes leave. Off when layers follow: they polish
+    // the mesh they make.
+    bool polish = true;
+    int polishRings = 3;
+    OrthogonalityPolishSettings polishSettings = fittingPolishSettings();
     // Where the caller wants the positions before fitting of the points fitting moves (a
     // journal of as many points as the mesh, empty on entry; every move is recorded in it,
     // and it is the last quality guard's reference); else fitBoundary keeps its own.
@@ -70,8 +90,9 @@ struct BoundaryFitterOptions
 struct BoundaryFitterResult
 {
     ProjectionResult distance; // after fitting
-    MeshStats stats;           // of the cells the fitting worked on (the band, if one)
-    label nBandCells = 0;      // cells the fitting worked on
+    MeshStats stats; // of the cells the fitting worked on (the band, if one), before the polish
+    OrthogonalityPolishStats polish;
+    label nBandCells = 0; // cells the fitting worked on
     FeatureCaptureResult features;
     label nReleasedBoundaryPoints = 0; // by the untangler and the quality guard
     QualityGuardResult guard;

@@ -240,6 +240,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
             asksForLayers(*layerDict))
         {
             fitOptions.orthogonaliser.boundaryEdgeWeight = layeredBoundaryEdgeWeight;
+            fitOptions.polish = false; // the layers polish the mesh they make
         }
         const SearchNearest nearest(search);
         // The morphed template passes every check; the fitted mesh must too, or the
