@@ -7,11 +7,14 @@
 #include <optional>
 #include <ostream>
 
+#include <tbb/parallel_for.h>
+
 #include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
 #include "fitting/FittingBand.hpp"
 #include "fitting/PatchAssignment.hpp"
 #include "mesh/SymmetryPlanes.hpp"
+#include "quality/MeshGeometry.hpp"
 
 namespace pm
 {
@@ -209,6 +212,9 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
 
     res.distance = measureBoundaryDistance(mesh, addr, surface);
     res.stats = statsCache.get(mesh, addr, geom);
+    // The boundary points the fitting holds (captured features), for the polish after it.
+    for (label p : addr.boundaryPoints)
+        if (fixed[p]) res.heldPoints.push_back(p);
     // Fidelity: distance to the surface over the local size (mean boundary edge length).
     info() << "    fidelity: " << res.distance.nBoundaryPoints
            << " boundary points, distance to the surface / local size: max "
@@ -227,12 +233,17 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
 
 namespace
 {
-// The polish over the fitted mesh's interior points near the boundary; the points it moves
-// go in the template journal (the fallback to the template puts them back).
-void polishFitted(PolyMesh& mesh, const BoundaryFitterOptions& options, BoundaryFitterResult& res)
+// The polish over the fitted mesh's points near the boundary: the interior points within
+// polishRings edges of it, and the boundary points on the surface that the fitting does not
+// hold, sliding on the surface. The points it moves go in the template journal (the
+// fallback to the template puts them back).
+void polishFitted(PolyMesh& mesh, const NearestSurface& surface,
+                  const BoundaryFitterOptions& options, BoundaryFitterResult& res)
 {
     const label nP = mesh.nPoints();
     std::vector<label> points;
+    std::vector<Vector> normals;
+    std::vector<char> slides(nP, 0);
     {
         std::vector<char> onBoundary(nP, 0);
         for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
@@ -241,29 +252,91 @@ void polishFitted(PolyMesh& mesh, const BoundaryFitterOptions& options, Boundary
         }
         const std::vector<signed char> ring =
             edgeRings(mesh, onBoundary, std::vector<char>(nP, 0), options.polishRings);
+        if (options.polishBoundary)
+        {
+            for (label p : res.heldPoints) onBoundary[p] = 0;
+        }
         for (label v = 0; v < nP; ++v)
-            if (ring[v] > 0) points.push_back(v);
+        {
+            if (ring[v] > 0 || (ring[v] == 0 && options.polishBoundary && onBoundary[v]))
+                points.push_back(v);
+        }
+    }
+    normals.assign(points.size(), Vector::Zero());
+    if (options.polishBoundary)
+    {
+        // A boundary point slides in the plane normal to its faces' mean normal, then onto
+        // the surface; one not on the surface (within a millionth of its mean edge) stays.
+        std::vector<label> slot(nP, -1);
+        for (std::size_t i = 0; i < points.size(); ++i) slot[points[i]] = static_cast<label>(i);
+        std::vector<double> edge(points.size(), 0.0);
+        std::vector<label> nEdges(points.size(), 0);
+        for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
+        {
+            Point c;
+            Vector a;
+            faceCentreAndArea(mesh, f, c, a);
+            const auto fv = mesh.face(f);
+            for (std::size_t j = 0; j < fv.size(); ++j)
+            {
+                const label i = slot[fv[j]];
+                if (i < 0) continue;
+                normals[i] += a;
+                edge[i] += (mesh.points[fv[(j + 1) % fv.size()]] - mesh.points[fv[j]]).norm();
+                ++nEdges[i];
+            }
+        }
+        std::vector<char> onSurface(points.size(), 0);
+        tbb::parallel_for(std::size_t(0), points.size(),
+                          [&](std::size_t i)
+                          {
+                              if (nEdges[i] == 0) return;
+                              const double tol = 1e-6 * edge[i] / nEdges[i];
+                              const NearestHit hit = surface.nearest(mesh.points[points[i]]);
+                              onSurface[i] = hit.hit() && hit.distanceSqr <= tol * tol &&
+                                             normals[i].norm() > VSMALL;
+                          });
+        label n = 0;
+        for (std::size_t i = 0; i < points.size(); ++i)
+        {
+            if (nEdges[i] > 0 && !onSurface[i]) continue; // a boundary point off the surface
+            points[n] = points[i];
+            normals[n] = nEdges[i] > 0 ? Vector(normals[i].normalized()) : Vector::Zero();
+            slides[points[n]] = nEdges[i] > 0;
+            ++n;
+        }
+        points.resize(n);
+        normals.resize(n);
     }
     std::vector<Point> before(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) before[i] = mesh.points[points[i]];
     OrthogonalityPolishSettings ps = options.polishSettings;
     ps.maxNonOrthogonality = std::min(ps.maxNonOrthogonality, options.guard.maxNonOrtho);
     ps.maxSkewness = std::min(ps.maxSkewness, options.guard.maxSkewness);
-    res.polish =
-        polishOrthogonality(mesh, points, std::vector<Vector>(points.size(), Vector::Zero()), ps);
-    if (options.templateJournal)
+    const PlacePoint onto = [&](label p, Point& x)
     {
-        for (std::size_t i = 0; i < points.size(); ++i)
-            if (mesh.points[points[i]] != before[i])
-                options.templateJournal->record(points[i], before[i]);
+        if (!slides[p]) return true;
+        const NearestHit hit = surface.nearest(x);
+        if (!hit.hit()) return false;
+        x = hit.point;
+        return true;
+    };
+    res.polish = polishOrthogonality(mesh, points, normals, ps, onto);
+    label nSlid = 0;
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+        if (mesh.points[points[i]] == before[i]) continue;
+        nSlid += slides[points[i]];
+        if (options.templateJournal) options.templateJournal->record(points[i], before[i]);
     }
     const OrthogonalityPolishStats& r = res.polish;
     auto degrees = [&](double sum)
     { return std::acos(1.0 - sum / std::max<label>(1, r.nFaces)) * 180.0 / pi; };
     info() << "    orthogonality polish: " << r.nMoves << " moves of " << r.nTried << " of "
-           << r.nPoints << " interior points within " << options.polishRings
+           << r.nPoints << " points within " << options.polishRings
            << " edges of the boundary (those with a face above " << ps.minAngle
-           << " degrees around them); their cells' " << r.nFaces
+           << " degrees around them), " << nSlid
+           << " boundary points slid on the surface; their cells' " << r.nFaces
            << " internal faces: sum of 1 - cos " << r.sumBefore << " -> " << r.sumAfter
            << ", average " << std::fixed << std::setprecision(2) << degrees(r.sumBefore) << " -> "
            << degrees(r.sumAfter) << " degrees; " << r.seconds << " s\n"
@@ -317,6 +390,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                 band->mesh, band->boundaryEnd, std::move(band->frozen), surface, options, templ,
                 [&](const std::string& line) { return band->fullNumbers(line); }, res);
             res.nBandCells = band->mesh.nCells();
+            for (label& p : res.heldPoints) p = band->fullPoint[p];
             band->scatterPoints(mesh);
             if (options.templateJournal)
             {
@@ -354,7 +428,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         res.nBandCells = mesh.nCells();
         res.merges = res.features.merges;
     }
-    if (options.polish) polishFitted(mesh, options, res);
+    if (options.polish) polishFitted(mesh, surface, options, res);
     // The points merged away at reflex nodes are used by no face now.
     if (!res.merges.empty()) res.removedPoints = removeUnusedPoints(mesh);
 

@@ -34,12 +34,15 @@ inline SmootherOptions finalSmoothing()
     return s;
 }
 
-// The fitting's polish: points with a face above 10 degrees around them, 4 sweeps, the
-// decomposition tets kept positive.
+// The fitting's polish: points with a face above 10 degrees around them, a point done when
+// a move gains less than 1 % of its sum, the decomposition tets kept positive. Elbow without
+// layers at 3x (single thread, loaded machine): average 3.62 -> 2.65, 10 % more time
+// (minAngle 15: 2.70, 5 %; 10 with convergedFraction 0.003: 2.56, 20 %).
 inline OrthogonalityPolishSettings fittingPolishSettings()
 {
     OrthogonalityPolishSettings s;
     s.minAngle = 10.0;
+    s.convergedFraction = 0.01;
     s.positiveTets = true;
     return s;
 }
@@ -66,14 +69,17 @@ struct BoundaryFitterOptions
     bool assignPatches = true;
     bool guardQuality = true; // last: faces above the bound move back towards the template
     QualityGuardOptions guard;
-    // Then, on the whole mesh, the interior points within polishRings edges of the boundary
-    // move down the gradient of the sum of 1 - cos that checkMesh averages
-    // (OrthogonalityPolish, within the guard's bounds and the mesh's worst). The fitted
-    // mesh's internal faces at the boundary cells carry most of that sum (elbow: 70 %),
+    // Then, on the whole mesh, the points within polishRings edges of the boundary (and the
+    // boundary points, with polishBoundary) move down the gradient of the sum of 1 - cos that
+    // checkMesh averages (OrthogonalityPolish, within the guard's bounds and the mesh's worst). The
+    // fitted mesh's internal faces at the boundary cells carry most of that sum (elbow: 70 %),
     // which the orthogonaliser's ideal planes leave. Off when layers follow: they polish
     // the mesh they make.
     bool polish = true;
     int polishRings = 3;
+    // The boundary points it may move too, sliding on the surface (not those the fitting
+    // holds: captured features; nor those off the surface).
+    bool polishBoundary = true;
     OrthogonalityPolishSettings polishSettings = fittingPolishSettings();
     // Where the caller wants the positions before fitting of the points fitting moves (a
     // journal of as many points as the mesh, empty on entry; every move is recorded in it,
@@ -92,7 +98,8 @@ struct BoundaryFitterResult
     ProjectionResult distance; // after fitting
     MeshStats stats; // of the cells the fitting worked on (the band, if one), before the polish
     OrthogonalityPolishStats polish;
-    label nBandCells = 0; // cells the fitting worked on
+    std::vector<label> heldPoints; // boundary points the fitting held (captured features)
+    label nBandCells = 0;          // cells the fitting worked on
     FeatureCaptureResult features;
     label nReleasedBoundaryPoints = 0; // by the untangler and the quality guard
     QualityGuardResult guard;

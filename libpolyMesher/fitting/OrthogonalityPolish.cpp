@@ -318,7 +318,8 @@ struct Neighbourhood
 
 OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<label>& points,
                                              const std::vector<Vector>& keepNormal,
-                                             const OrthogonalityPolishSettings& s)
+                                             const OrthogonalityPolishSettings& s,
+                                             const PlacePoint& place)
 {
     Timer timer;
     OrthogonalityPolishStats stats;
@@ -466,7 +467,8 @@ OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<l
     // Tries point i: the gradient by forward differences (in the plane normal to
     // keepNormal when it is given), then Newton's step along it from the curvature of a
     // secant a twentieth of the scale long, at most a fifth of the scale, halved until the
-    // sum falls and every check passes. Returns whether it moved.
+    // sum falls and every check passes; each trial position through place. Returns whether
+    // it moved.
     auto tryPoint = [&](label i)
     {
         Neighbourhood& nb = scratch.local();
@@ -519,7 +521,9 @@ OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<l
         for (int a = 0; a < nAxes; ++a)
         {
             double cp = 0.0;
-            nb.evaluate(mesh, L, p, x0 + h * axes[a], false, false, cosLimit, skewLimit, cp);
+            Point xa = x0 + h * axes[a];
+            if (place && !place(p, xa)) continue;
+            nb.evaluate(mesh, L, p, xa, false, false, cosLimit, skewLimit, cp);
             grad += ((cp - c0) / h) * axes[a];
         }
         const double gn = grad.norm();
@@ -531,15 +535,18 @@ OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<l
         const Vector dir = -grad / gn;
         const double secant = 0.05 * scale;
         double cs = 0.0;
-        nb.evaluate(mesh, L, p, x0 + secant * dir, false, false, cosLimit, skewLimit, cs);
-        const double curvature = 2.0 * (cs - c0 + gn * secant) / (secant * secant);
+        Point xs = x0 + secant * dir;
+        const bool placed = !place || place(p, xs);
+        if (placed) nb.evaluate(mesh, L, p, xs, false, false, cosLimit, skewLimit, cs);
+        const double curvature = placed ? 2.0 * (cs - c0 + gn * secant) / (secant * secant) : -1.0;
         double step = curvature > 0.0 ? gn / curvature : 0.2 * scale;
         step = std::min(step, 0.2 * scale);
         for (int halving = 0; halving < 5; ++halving, step *= 0.5)
         {
-            const Point x = x0 + step * dir;
+            Point x = x0 + step * dir;
             double c = 0.0;
-            if (!nb.evaluate(mesh, L, p, x, true, false, cosLimit, skewLimit, c) ||
+            if ((place && !place(p, x)) ||
+                !nb.evaluate(mesh, L, p, x, true, false, cosLimit, skewLimit, c) ||
                 !(c < c0 - 1e-12 * (1.0 + c0)))
                 continue;
             // A point that gained little is done: later sweeps skip it.

@@ -13,6 +13,7 @@
 // fixed by the point order: the result does not depend on the thread count.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "core/Types.hpp"
@@ -54,11 +55,16 @@ struct OrthogonalityPolishStats
     double seconds = 0.0;
 };
 
+// Where a listed point may go: puts point p's trial position x where p may be (onto the
+// surface, for a boundary point sliding on it), or returns false. Empty: anywhere.
+using PlacePoint = std::function<bool(label p, Point& x)>;
+
 // points: ascending, the points that may move. keepNormal: per listed point, a unit vector
 // the move must stay normal to (a prism point keeps its depth in the stack), or zero.
 OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<label>& points,
                                              const std::vector<Vector>& keepNormal,
-                                             const OrthogonalityPolishSettings& settings = {});
+                                             const OrthogonalityPolishSettings& settings = {},
+                                             const PlacePoint& place = {});
 
 // Per point, its distance in mesh edges from the seed points (0 for a seed) up to nRings, -1
 // farther; a blocked point that is not a seed is never reached, nor passed through.

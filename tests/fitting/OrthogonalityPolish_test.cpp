@@ -1,6 +1,7 @@
 // The orthogonality polish on shaken boxes: checkMesh's average falls, the maxima do not
 // rise, every check passes, points held to a plane stay in it, points not listed and the
 // boundary stay, and 1 vs 2 threads give the same points.
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 
@@ -135,4 +136,100 @@ TEST(OrthogonalityPolish, SameResultWithOneAndTwoThreads)
     }
     EXPECT_NE(a.points, box.points);
     EXPECT_EQ(a.points, b.points);
+}
+
+TEST(OrthogonalityPolish, WallPointsSlideThroughPlaceAndLowerTheSumFurther)
+{
+    // The wall points inside a wall's face (one coordinate on the wall), shaken within it
+    // too, slide in it: their moves go through place, which puts them back on the wall's
+    // plane. Only they can mend the faces at the walls.
+    auto wallAxis = [](const Point& p)
+    {
+        int axis = -1, n = 0;
+        for (int c = 0; c < 3; ++c)
+        {
+            if (std::abs(p[c]) < 1e-12 || std::abs(p[c] - 1.0) < 1e-12) axis = c, ++n;
+        }
+        return n == 1 ? axis : -1;
+    };
+    const label n = 8;
+    PolyMesh box = shakenBox(n, 0.3);
+    for (std::size_t i = 0; i < box.points.size(); ++i)
+    {
+        Point& p = box.points[i];
+        const int axis = wallAxis(p);
+        if (axis < 0) continue;
+        for (int c = 0; c < 3; ++c)
+            if (c != axis) p[c] += 0.3 / n * wobble(i + 7919, c);
+    }
+    std::vector<label> points;
+    std::vector<Vector> normals;
+    for (label v = 0; v < box.nPoints(); ++v)
+    {
+        const int axis = wallAxis(box.points[v]);
+        if (onWall(box.points[v]) && axis < 0) continue; // an edge or corner of the box
+        points.push_back(v);
+        normals.push_back(axis < 0 ? Vector::Zero() : Vector(Vector::Unit(axis)));
+    }
+    std::atomic<label> nPlaced{0};
+    const PlacePoint place = [&](label p, Point& x)
+    {
+        const int axis = wallAxis(box.points[p]);
+        if (axis < 0) return true;
+        x[axis] = box.points[p][axis];
+        ++nPlaced;
+        return true;
+    };
+    PolyMesh inner = box, walls = box;
+    const std::vector<label> interior = interiorPoints(box);
+    const OrthogonalityPolishStats si =
+        polishOrthogonality(inner, interior, std::vector<Vector>(interior.size(), Vector::Zero()));
+    const OrthogonalityPolishStats sw = polishOrthogonality(walls, points, normals, {}, place);
+    const CheckMeshResults ci = checkMeshQuality(inner), cw = checkMeshQuality(walls);
+    std::cout << "    sums " << si.sumBefore << " -> " << si.sumAfter << " (" << si.nMoves
+              << " moves), " << sw.sumBefore << " -> " << sw.sumAfter << " (" << sw.nMoves << ")\n";
+    std::cout << "    average non-orthogonality, interior points " << ci.avgNonOrth
+              << ", with the walls' " << cw.avgNonOrth << std::endl;
+    EXPECT_GT(nPlaced, 0);
+    EXPECT_LT(cw.avgNonOrth, ci.avgNonOrth);
+    EXPECT_LE(cw.maxNonOrth, checkMeshQuality(box).maxNonOrth + 1e-9);
+    EXPECT_TRUE(cw.meshOK());
+    label nSlid = 0;
+    for (label v = 0; v < box.nPoints(); ++v)
+    {
+        const int axis = wallAxis(box.points[v]);
+        if (axis >= 0)
+        {
+            EXPECT_EQ(walls.points[v][axis], box.points[v][axis]);
+            nSlid += walls.points[v] != box.points[v];
+        }
+        else if (onWall(box.points[v]))
+        {
+            EXPECT_EQ(walls.points[v], box.points[v]);
+        }
+    }
+    EXPECT_GT(nSlid, 0);
+    EXPECT_LT(sw.sumAfter, sw.sumBefore);
+    EXPECT_GT(si.nMoves, 0);
+}
+
+TEST(OrthogonalityPolish, PointsWithAllFacesBelowMinAngleAreNotTried)
+{
+    const PolyMesh box = shakenBox(8, 0.3);
+    const std::vector<label> points = interiorPoints(box);
+    const std::vector<Vector> free(points.size(), Vector::Zero());
+    const double worst = checkMeshQuality(box).maxNonOrth;
+    OrthogonalityPolishSettings s;
+    s.minAngle = worst + 1.0; // above every face: none is tried
+    PolyMesh a = box;
+    const OrthogonalityPolishStats none = polishOrthogonality(a, points, free, s);
+    EXPECT_EQ(none.nTried, 0);
+    EXPECT_EQ(none.nMoves, 0);
+    EXPECT_EQ(a.points, box.points);
+    s.minAngle = 0.5 * worst; // some are
+    const OrthogonalityPolishStats some = polishOrthogonality(a, points, free, s);
+    EXPECT_GT(some.nTried, 0);
+    EXPECT_LT(some.nTried, some.nPoints);
+    EXPECT_GT(some.nMoves, 0);
+    EXPECT_LT(some.sumAfter, some.sumBefore);
 }
