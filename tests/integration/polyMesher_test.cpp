@@ -344,3 +344,47 @@ INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, LayeredSharedCase,
                                            LayeredBound{"sBendOctree", 3.85, 0.93}),
                          [](const ::testing::TestParamInfo<LayeredBound>& i)
                          { return std::string(i.param.name); });
+
+// The shared cases whose meshDict asks for no layers: the average the fitting's last
+// orthogonality polish brought (session 14: cutCube 3.57 -> 2.26, asmo 3.41 -> 2.46, maxima
+// not higher), bounds a little above what is reached, so losing most of the gain fails.
+struct UnlayeredBound
+{
+    const char* name;
+    double maxAverage;
+};
+
+void PrintTo(const UnlayeredBound& b, std::ostream* os)
+{
+    *os << b.name;
+}
+
+class UnlayeredSharedCase : public ::testing::TestWithParam<UnlayeredBound>
+{
+};
+
+TEST_P(UnlayeredSharedCase, AverageNonOrthogonality)
+{
+    const UnlayeredBound b = GetParam();
+    const fs::path from = sharedDir / "cases" / b.name;
+    if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
+    if (!haveOpenFoam()) GTEST_SKIP() << "no OpenFOAM checkMesh";
+    const fs::path c = scratchCase(from, b.name);
+    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    ASSERT_EQ(r.output.find("layers on"), std::string::npos) << "the case asks for layers";
+    const CheckMeshFigures judged = openFoamCheckMesh(c);
+    EXPECT_NE(judged.check.output.find("Mesh OK."), std::string::npos) << judged.check.output;
+    std::cout << "    " << b.name << ": non-orthogonality " << judged.maxNonOrth << " / "
+              << judged.avgNonOrth << ", skewness " << judged.maxSkew << std::endl;
+    EXPECT_GE(judged.avgNonOrth, 0.0) << "no average non-orthogonality in the checkMesh log";
+    EXPECT_LT(judged.avgNonOrth, b.maxAverage);
+    EXPECT_LE(judged.maxNonOrth, 60.0);
+    EXPECT_LE(judged.maxSkew, 3.0 + 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, UnlayeredSharedCase,
+                         ::testing::Values(UnlayeredBound{"cutCubeOctree", 2.6},
+                                           UnlayeredBound{"asmoOctree", 2.8}),
+                         [](const ::testing::TestParamInfo<UnlayeredBound>& i)
+                         { return std::string(i.param.name); });
