@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
 
 #include "core/Log.hpp"
 #include "core/NumberText.hpp"
@@ -26,6 +28,77 @@ std::vector<label> featurePoints(const TriSurface& s, const FeatureEdges& f,
             pts.push_back(i);
         }
     return pts;
+}
+
+// Open edges that lie along another open edge: seams of a CAD export whose vertices were not
+// welded (a hairline gap, a slit) or whose triangles meet at a T-junction. e lies along f
+// when its midpoint is within tol of segment f (a tenth of e's length, at most 1e-3 of the
+// surface's size) and the two run parallel (within 10 degrees). Returns, per open edge in
+// `open`, the edges it lies along.
+std::vector<std::vector<label>> seamPartners(const TriSurface& s, const SurfaceEdges& edges,
+                                             const std::vector<label>& open)
+{
+    std::vector<std::vector<label>> partners(open.size());
+    if (open.size() < 2) return partners;
+    const BoundBox bb = s.bounds();
+    const double cap = 1e-3 * (bb.max - bb.min).norm();
+    std::vector<double> lengths(open.size());
+    for (std::size_t i = 0; i < open.size(); ++i)
+    {
+        const auto& e = edges.edges[open[i]];
+        lengths[i] = (s.points[e[1]] - s.points[e[0]]).norm();
+    }
+    std::vector<double> sorted(lengths);
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double cell = std::max(sorted[sorted.size() / 2], 1e-12 * (bb.max - bb.min).norm());
+    if (!(cell > 0.0)) return partners;
+    // Uniform grid of the median edge length; each edge in the cells its box (grown by the
+    // cap) overlaps, at most 64 per axis so a few long edges cannot blow it up.
+    auto key = [](std::int64_t i, std::int64_t j, std::int64_t k)
+    { return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791); };
+    std::unordered_map<std::int64_t, std::vector<label>> grid;
+    auto cellOf = [&](double x, int axis)
+    { return static_cast<std::int64_t>(std::floor((x - bb.min[axis]) / cell)); };
+    for (std::size_t i = 0; i < open.size(); ++i)
+    {
+        const auto& e = edges.edges[open[i]];
+        std::int64_t lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+            const double x0 = std::min(s.points[e[0]][a], s.points[e[1]][a]) - cap;
+            const double x1 = std::max(s.points[e[0]][a], s.points[e[1]][a]) + cap;
+            lo[a] = cellOf(x0, a);
+            hi[a] = std::min(cellOf(x1, a), lo[a] + 63);
+        }
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+            for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+                for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+                    grid[key(x, y, z)].push_back(static_cast<label>(i));
+    }
+    const double cosParallel = std::cos(10.0 * pi / 180.0);
+    for (std::size_t i = 0; i < open.size(); ++i)
+    {
+        const auto& e = edges.edges[open[i]];
+        const Point a = s.points[e[0]], b = s.points[e[1]];
+        const Point m = 0.5 * (a + b);
+        const double tol = std::min(0.1 * lengths[i], cap);
+        if (!(lengths[i] > 0.0)) continue;
+        const Vector u = (b - a) / lengths[i];
+        const auto it = grid.find(key(cellOf(m[0], 0), cellOf(m[1], 1), cellOf(m[2], 2)));
+        if (it == grid.end()) continue;
+        for (const label j : it->second)
+        {
+            if (j == static_cast<label>(i) || !(lengths[j] > 0.0)) continue;
+            const auto& f = edges.edges[open[j]];
+            const Point c = s.points[f[0]], d = s.points[f[1]];
+            const Vector v = (d - c) / lengths[j];
+            if (std::abs(u.dot(v)) < cosParallel) continue;
+            const double t = std::clamp((m - c).dot(v), 0.0, lengths[j]);
+            if ((m - (c + t * v)).norm() > tol) continue;
+            partners[i].push_back(j);
+        }
+    }
+    return partners;
 }
 } // namespace
 
@@ -76,6 +149,55 @@ FeatureEdges findFeatureEdges(const TriSurface& s, const FeatureEdgeOptions& opt
             }
         }
     }
+    // Seams: an open edge along another open edge is no open edge of the body. It is a
+    // feature only where the triangles across the seam meet at a sharp angle or belong to
+    // different patches, and then on one side only (the longer edge, else the lower
+    // triangle), so a seam gives one feature line, not two a hair apart.
+    if (options.openEdges)
+    {
+        std::vector<label> open;
+        for (label e = 0; e < nE; ++e)
+            if (edges.nFaces(e) == 1) open.push_back(e);
+        const std::vector<std::vector<label>> partners = seamPartners(s, edges, open);
+        for (std::size_t i = 0; i < open.size(); ++i)
+        {
+            if (partners[i].empty()) continue;
+            const label e = open[i], t = *edges.facesBegin(e);
+            const auto& ep = edges.edges[e];
+            const Vector de =
+                (s.points[ep[1]] - s.points[ep[0]]) * double(SurfaceEdges::direction(s, t, ep));
+            const double le = de.norm();
+            bool feature = false, dominated = false;
+            for (const label j : partners[i])
+            {
+                const label f = open[j], tf = *edges.facesBegin(f);
+                const auto& fp = edges.edges[f];
+                const Vector df = (s.points[fp[1]] - s.points[fp[0]]) *
+                                  double(SurfaceEdges::direction(s, tf, fp));
+                Vector n1 = unitNormal[tf];
+                // Consistently oriented triangles run along a shared edge in opposite ways.
+                if (de.dot(df) > 0) n1 = -n1;
+                const bool sharp = unitNormal[t].squaredNorm() > 0 && n1.squaredNorm() > 0 &&
+                                   unitNormal[t].dot(n1) < cosLimit;
+                const bool border =
+                    options.patchBorders && s.trianglePatch[t] != s.trianglePatch[tf];
+                if (sharp || border)
+                {
+                    feature = true;
+                    why[e] |= sharp ? FeatureEdges::sharp : FeatureEdges::patchBorder;
+                }
+                const double lf = df.norm();
+                if (lf > le * (1.0 + 1e-6) || (lf >= le * (1.0 - 1e-6) && tf < t)) dominated = true;
+                if (!sharp && !border) result.seams.push_back({std::min(t, tf), std::max(t, tf)});
+            }
+            why[e] &= ~FeatureEdges::open;
+            if (!feature || dominated) why[e] &= ~(FeatureEdges::sharp | FeatureEdges::patchBorder);
+        }
+        std::sort(result.seams.begin(), result.seams.end());
+        result.seams.erase(std::unique(result.seams.begin(), result.seams.end()),
+                           result.seams.end());
+    }
+
     if (options.givenEdges)
         for (const auto& g : s.featureEdges)
         {

@@ -10,10 +10,11 @@
 // round first, so a flipped triangle does not make a flat edge look sharp.
 //
 // Also features, whatever the angle: borders between patches, open edges (one
-// triangle), non-manifold edges (more than two triangles), and the feature edges an FMS
-// file carries. Corners are points where three or more feature edges meet or where a
-// chain of feature edges ends. Chains are the feature edges between corners as ordered
-// polylines (closed loops without a corner are chains too).
+// triangle; but not an open edge along another open edge, a seam of unwelded vertices or a
+// T-junction, which is judged by the angle across it), non-manifold edges (more than two
+// triangles), and the feature edges an FMS file carries. Corners are points where three or more
+// feature edges meet or where a chain of feature edges ends. Chains are the feature edges between
+// corners as ordered polylines (closed loops without a corner are chains too).
 #pragma once
 
 #include <array>
@@ -62,6 +63,9 @@ public:
     // point at the end.
     std::vector<std::vector<label>> chains;
     label givenNotOnSurface = 0; // FMS feature edges that are not edges of any triangle
+    // Triangle pairs (lower, higher) joined across a smooth seam: open edges lying along each
+    // other (unwelded vertices, T-junctions), which are no features; sorted.
+    std::vector<std::array<label, 2>> seams;
 
     label nEdges() const { return static_cast<label>(edges.size()); }
     label count(Reason r) const;

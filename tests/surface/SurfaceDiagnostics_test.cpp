@@ -162,6 +162,69 @@ TEST(FeatureEdges, cubeHasTwelveChainsAndEightCorners)
     EXPECT_DOUBLE_EQ(FeatureEdgeOptions::fromIncludedAngle(150).featureAngle, 30);
 }
 
+// CAD seams: vertices not welded (each triangle with its own corners, moved by 1e-5) and a
+// T-junction (one triangle split at the middle of an edge its neighbour keeps whole) leave
+// open edges along other open edges. They are no open edges of the body: only the cube's
+// twelve sharp edges are features, each once.
+TEST(FeatureEdges, seamsOfUnweldedVerticesAndTJunctionsAreNoFeatures)
+{
+    const int n = 3;
+    const TriSurface cube = test::makeCube(Point(0, 0, 0), Point(2, 1, 1), n);
+    TriSurface loose;
+    loose.patches = cube.patches;
+    unsigned seed = 1;
+    auto jitter = [&seed]()
+    {
+        seed = seed * 1103515245u + 12345u;
+        return 1e-5 * (double((seed >> 8) % 2001) / 1000.0 - 1.0);
+    };
+    for (label t = 0; t < cube.nTriangles(); ++t)
+    {
+        std::array<label, 3> tri;
+        for (int k = 0; k < 3; ++k)
+        {
+            tri[k] = loose.nPoints();
+            loose.points.push_back(cube.points[cube.triangles[t][k]] +
+                                   Point(jitter(), jitter(), jitter()));
+        }
+        loose.triangles.push_back(tri);
+        loose.trianglePatch.push_back(cube.trianglePatch[t]);
+    }
+    const FeatureEdges fl = findFeatureEdges(loose);
+    EXPECT_EQ(fl.count(FeatureEdges::open), 0);
+    EXPECT_EQ(fl.count(FeatureEdges::sharp), 12 * n);
+    EXPECT_EQ(fl.nEdges(), 12 * n);
+    EXPECT_FALSE(fl.seams.empty());
+
+    // T-junctions: every triangle split at the middle of its first edge, whether or not the
+    // neighbour across it is split at the same point.
+    TriSurface tj;
+    tj.patches = cube.patches;
+    tj.points = cube.points;
+    for (label t = 0; t < cube.nTriangles(); ++t)
+    {
+        const auto& tr = cube.triangles[t];
+        if (t % 3 == 0)
+        {
+            const label m = tj.nPoints();
+            tj.points.push_back(0.5 * (cube.points[tr[0]] + cube.points[tr[1]]));
+            tj.triangles.push_back({tr[0], m, tr[2]});
+            tj.triangles.push_back({m, tr[1], tr[2]});
+            tj.trianglePatch.push_back(cube.trianglePatch[t]);
+        }
+        else
+            tj.triangles.push_back(tr);
+        tj.trianglePatch.push_back(cube.trianglePatch[t]);
+    }
+    const FeatureEdges ft = findFeatureEdges(tj);
+    EXPECT_EQ(ft.count(FeatureEdges::open), 0);
+    // Each sharp segment once: split ones count as two halves, the unsplit edge along them
+    // is left out.
+    double sharpLength = 0.0;
+    for (const auto& e : ft.edges) sharpLength += (tj.points[e[1]] - tj.points[e[0]]).norm();
+    EXPECT_NEAR(sharpLength, 4 * (2.0 + 1.0 + 1.0), 1e-9);
+}
+
 TEST(FeatureEdges, sphereHasNoneAndLoopsAreChains)
 {
     const TriSurface s = test::makeIcoSphere(Point(0, 0, 0), 1, 3);
