@@ -77,6 +77,12 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
         }
         i = j;
     }
+    // Across smooth seams (unwelded vertices, T-junctions) the triangles are one region too.
+    for (const auto& [t0, t1] : fe.seams)
+    {
+        const label a = findRoot(t0), b = findRoot(t1);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
     sf.triangleRegion.assign(nT, 0);
     std::vector<label> regionOfRoot(nT, noLabel);
     for (label t = 0; t < nT; ++t)
@@ -464,6 +470,27 @@ label dropShallowCrossings(const TriSurface& s, double featureAngle,
     return static_cast<label>(n - curves.size());
 }
 
+// Per triangle, whether its normal points out of the mesh (+1), into it (-1) or is not seen
+// (0), by the majority of the boundary faces nearest to it (faceTriangle by boundary face).
+std::vector<signed char> outwardSigns(const PolyMesh& mesh, const TriSurface& s,
+                                      const std::vector<label>& faceTriangle,
+                                      const FittingGeometry& geom)
+{
+    const label nI = mesh.nInternalFaces();
+    std::vector<int> vote(s.nTriangles(), 0);
+    for (std::size_t b = 0; b < faceTriangle.size(); ++b)
+    {
+        const label t = faceTriangle[b];
+        if (t == noLabel) continue;
+        const double o = geom.faceAreas[nI + static_cast<label>(b)].dot(s.areaNormal(t));
+        vote[t] += o > 0 ? 1 : (o < 0 ? -1 : 0);
+    }
+    std::vector<signed char> sign(vote.size(), 0);
+    for (std::size_t t = 0; t < vote.size(); ++t)
+        sign[t] = vote[t] > 0 ? 1 : (vote[t] < 0 ? -1 : 0);
+    return sign;
+}
+
 // Which crossing curves are concave seen from the mesh. Only the mesh knows which halves of
 // two crossing triangles are its boundary (the visible ones) and which way their normals
 // point: each boundary face whose nearest surface triangle crosses another tells how that
@@ -556,9 +583,6 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     res.nShallowCrossings = dropShallowCrossings(s, options.featureAngle, crossings.curves);
     if (sf.edges.empty() && crossings.curves.empty()) return res;
 
-    // The curves, and the chains of mesh edges that will follow them: the feature curves,
-    // then the crossing curves (appended once the mesh has told which are concave).
-    FeatureCurves fc = featureCurves(s, sf.chains);
     // The chains look for points by the cell size (the cube root of the volume of the
     // cells around a point): boundary edges of the dual are much shorter than its cells,
     // and a rounded corner can be a couple of cells from the surface corner.
@@ -585,6 +609,10 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                           faceRegion[b] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
                           faceTriangle[b] = hit.triangle;
                       });
+    // The curves, and the chains of mesh edges that will follow them: the feature curves,
+    // then the crossing curves (appended once the mesh has told which are concave). Their
+    // concavity is seen from the mesh, whichever way the export's normals point.
+    FeatureCurves fc = featureCurves(s, sf.chains, outwardSigns(mesh, s, faceTriangle, geom));
     std::size_t firstCrossingCurve = fc.curves.size();
     if (!crossings.curves.empty())
     {

@@ -63,7 +63,8 @@ std::array<std::size_t, 4> loopCuts(const std::vector<double>& arc)
 }
 } // namespace
 
-FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains)
+FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains,
+                            const std::vector<signed char>& outwardSign)
 {
     FeatureCurves fc;
     // Triangles of each edge, for the convexity of the curves.
@@ -107,10 +108,13 @@ FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<l
             if (i == from) continue;
             const auto it = edgeTris.find(std::minmax(sp[i - 1], sp[i]));
             if (it == edgeTris.end() || it->second.size() != 2) continue;
-            const label t1 = it->second[0], t2 = it->second[1];
+            label t1 = it->second[0], t2 = it->second[1];
+            auto sign = [&](label t) { return outwardSign.empty() ? 1 : int(outwardSign[t]); };
+            if (sign(t1) == 0) std::swap(t1, t2);
             // Outward normals: the meshed side is behind them; the edge is concave from
             // there when each triangle lies in front of the other's plane.
-            const double side = (centre(t2) - centre(t1)).dot(normal(t1));
+            const double side =
+                (centre(t2) - centre(t1)).dot(normal(t1)) * (sign(t1) == 0 ? 1 : sign(t1));
             if (side > 0)
                 ++nConcave;
             else if (side < 0)

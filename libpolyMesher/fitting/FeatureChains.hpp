@@ -49,7 +49,11 @@ struct FeatureCurves
 };
 
 // From the feature chains of s (the surface points along each chain) and its triangles.
-FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains);
+// Concavity is seen from behind the triangles' normals; outwardSign (one per triangle, or
+// empty: +1 everywhere) says per triangle whether its normal points out of the mesh (+1),
+// into it (-1, a flipped or inside-out export) or is unknown (0: the other triangle decides).
+FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains,
+                            const std::vector<signed char>& outwardSign = {});
 
 // Appends the curves where the surface crosses itself (surfaceIntersections) to fc, cut
 // where they turn by more than 45 degrees (a part's edge pierces the other part there:

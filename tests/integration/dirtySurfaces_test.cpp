@@ -259,3 +259,26 @@ TEST(DirtySurfaces, FarFieldBoxAroundAnInsideOutBody)
     expectValid(meshAndCheck(dir), 27.0 - sphereVolume(0.5), 0.005);
     if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
+
+// (g) A machined T-block exported inside out (every normal into the part, the fluid): the
+// region is the only closed one, and the feature curves' concavity is taken from the mesh, not
+// from the normals, so its two concave edges stay concave (main took 22 of its 24 edges as
+// concave and left points off the surface there).
+TEST(DirtySurfaces, InsideOutPartKeepsItsConcaveEdges)
+{
+    TriSurface s = makeExtrudedPolygon(
+        {{0, 0}, {3, 0}, {3, 1}, {2, 1}, {2, 2.5}, {1, 2.5}, {1, 1}, {0, 1}}, 0, 1, "block");
+    flipAll(s);
+    const fs::path dir =
+        writeCase("insideOutPart", s, "maxCellSize 0.1;\nboundaryCellSize 0.05;\nfeatureAngle 45;");
+    const CommandResult mesher = run((binDir / "polyMesher").string() + " -case " + dir.string());
+    ASSERT_EQ(mesher.status, 0) << mesher.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(mesher.output, m,
+                                  std::regex("feature chains: (\\d+) curves \\((\\d+) concave\\)")))
+        << mesher.output;
+    EXPECT_EQ(std::stoi(m[1]), 24);
+    EXPECT_EQ(std::stoi(m[2]), 2) << "concave curves of the inside-out T-block";
+    expectValid(meshAndCheck(dir), 4.5, 0.01);
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+}
