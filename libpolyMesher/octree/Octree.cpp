@@ -1115,6 +1115,24 @@ label Octree::classify(bool verbose)
                         "taken as solid bodies whose normals point out of them, not meshed (give "
                         "locationInMesh to choose the region)");
             }
+            // Only regions nested deeper kept, none just inside the outermost surfaces: the
+            // far field is dropped, as when every normal points into the fluid.
+            bool outerKept = false, deeperKept = false;
+            std::int64_t outerLeaves = 0;
+            for (label c = 0; c < nComp; ++c)
+            {
+                if (depth[c] == 1) outerLeaves += compSize[c];
+                if (selected[c]) (depth[c] == 1 ? outerKept : deeperKept) = true;
+            }
+            if (warn && deeperKept && !outerKept && outerLeaves > 0)
+            {
+                regionWarningsGiven_ = true;
+                warning("octree: the region just inside the outermost surface (" +
+                        std::to_string(outerLeaves) +
+                        " leaves) is not meshed, only regions enclosed inside it: its surface "
+                        "faces as if it were solid (normals into the fluid, e.g. an inside-out "
+                        "far-field box); give locationInMesh if that region is the fluid");
+            }
             if (std::none_of(selected.begin(), selected.end(), [](char s) { return s; }))
             {
                 fatal("octree: the surface orientation marks every closed region as outside; "

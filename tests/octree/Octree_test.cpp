@@ -321,6 +321,42 @@ TEST(Octree, BodiesFacingEitherWayInAFarFieldAreNotMeshed)
     }
 }
 
+// Every normal into the fluid (an inside-out far-field box round a body facing out of itself):
+// by the orientation only the body's inside is the domain. That is kept, but with a warning
+// naming the dropped far field, as it is what an inside-out export gives, not what was meant.
+TEST(Octree, InsideOutFarFieldIsWarnedAbout)
+{
+    Quiet q;
+    TriSurface surf = makeBox(Point(-2, -2, -2), Point(2, 2, 2), 2, "farField");
+    flipAll(surf);
+    appendSurface(surf, makeSphere(Point(0, 0, 0), 0.7, 3, "body"));
+    OctreeSettings s = basicSettings(0.5);
+    s.boundaryCellSize = 0.2;
+    const auto before = warningCount();
+    Octree t(surf, s);
+    t.build();
+    EXPECT_EQ(warningCount() - before, 1);
+    // The orientation's choice stands: every inside leaf is in the body.
+    const OctreeLeaves kept = t.keptLeaves();
+    label nInside = 0;
+    for (label a = 0; a < kept.size(); ++a)
+    {
+        if (kept.status[a] != LeafStatus::inside) continue;
+        ++nInside;
+        EXPECT_LT(kept.leafBox(kept.leaves[a]).centre().norm(), 0.7);
+    }
+    EXPECT_GT(nInside, 10);
+    // The same surface the right way out gives no warning.
+    TriSurface good = makeBox(Point(-2, -2, -2), Point(2, 2, 2), 2, "farField");
+    TriSurface body = makeSphere(Point(0, 0, 0), 0.7, 3, "body");
+    flipAll(body);
+    appendSurface(good, body);
+    const auto before2 = warningCount();
+    Octree t2(good, s);
+    t2.build();
+    EXPECT_EQ(warningCount() - before2, 0);
+}
+
 TEST(Octree, SameLeavesWithOneAndTwoThreads)
 {
     Quiet q;
