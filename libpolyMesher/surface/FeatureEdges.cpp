@@ -125,28 +125,36 @@ FeatureEdges findFeatureEdges(const TriSurface& s, const FeatureEdgeOptions& opt
         unitNormal[t] = m > VSMALL ? Vector(n / m) : Vector::Zero();
     }
 
+    // Zero-area triangles (collapsed, or slivers along an edge, as exports leave them) are
+    // left out of the edges' topology: they make no edge non-manifold, and the edges round a
+    // sliver then lie along each other and are judged as seams below.
+    std::vector<label> oneFace(nE, noLabel); // the one triangle with an area, if one
     for (label e = 0; e < nE; ++e)
     {
-        const label nf = edges.nFaces(e);
-        const label* f = edges.facesBegin(e);
-        if (nf == 1 && options.openEdges) why[e] |= FeatureEdges::open;
+        label rf[2] = {noLabel, noLabel};
+        label nf = 0;
+        for (const label* f = edges.facesBegin(e); f != edges.facesEnd(e); ++f)
+        {
+            if (unitNormal[*f].squaredNorm() == 0) continue;
+            if (nf < 2) rf[nf] = *f;
+            ++nf;
+            if (options.patchBorders && s.trianglePatch[*f] != s.trianglePatch[rf[0]])
+                why[e] |= FeatureEdges::patchBorder;
+        }
+        if (nf == 1)
+        {
+            oneFace[e] = rf[0];
+            if (options.openEdges) why[e] |= FeatureEdges::open;
+        }
         if (nf > 2 && options.nonManifoldEdges) why[e] |= FeatureEdges::nonManifold;
-        if (options.patchBorders)
-            for (label k = 1; k < nf; ++k)
-                if (s.trianglePatch[f[k]] != s.trianglePatch[f[0]])
-                    why[e] |= FeatureEdges::patchBorder;
         if (nf == 2)
         {
-            const Vector& n0 = unitNormal[f[0]];
-            Vector n1 = unitNormal[f[1]];
-            // Zero-area triangles have no normal: they cannot make an edge sharp.
-            if (n0.squaredNorm() > 0 && n1.squaredNorm() > 0)
-            {
-                if (SurfaceEdges::direction(s, f[0], edges.edges[e]) ==
-                    SurfaceEdges::direction(s, f[1], edges.edges[e]))
-                    n1 = -n1;
-                if (n0.dot(n1) < cosLimit) why[e] |= FeatureEdges::sharp;
-            }
+            const Vector& n0 = unitNormal[rf[0]];
+            Vector n1 = unitNormal[rf[1]];
+            if (SurfaceEdges::direction(s, rf[0], edges.edges[e]) ==
+                SurfaceEdges::direction(s, rf[1], edges.edges[e]))
+                n1 = -n1;
+            if (n0.dot(n1) < cosLimit) why[e] |= FeatureEdges::sharp;
         }
     }
     // Seams: an open edge along another open edge is no open edge of the body. It is a
@@ -157,12 +165,12 @@ FeatureEdges findFeatureEdges(const TriSurface& s, const FeatureEdgeOptions& opt
     {
         std::vector<label> open;
         for (label e = 0; e < nE; ++e)
-            if (edges.nFaces(e) == 1) open.push_back(e);
+            if (oneFace[e] != noLabel) open.push_back(e);
         const std::vector<std::vector<label>> partners = seamPartners(s, edges, open);
         for (std::size_t i = 0; i < open.size(); ++i)
         {
             if (partners[i].empty()) continue;
-            const label e = open[i], t = *edges.facesBegin(e);
+            const label e = open[i], t = oneFace[e];
             const auto& ep = edges.edges[e];
             const Vector de =
                 (s.points[ep[1]] - s.points[ep[0]]) * double(SurfaceEdges::direction(s, t, ep));
@@ -170,15 +178,14 @@ FeatureEdges findFeatureEdges(const TriSurface& s, const FeatureEdgeOptions& opt
             bool feature = false, dominated = false;
             for (const label j : partners[i])
             {
-                const label f = open[j], tf = *edges.facesBegin(f);
+                const label f = open[j], tf = oneFace[f];
                 const auto& fp = edges.edges[f];
                 const Vector df = (s.points[fp[1]] - s.points[fp[0]]) *
                                   double(SurfaceEdges::direction(s, tf, fp));
                 Vector n1 = unitNormal[tf];
                 // Consistently oriented triangles run along a shared edge in opposite ways.
                 if (de.dot(df) > 0) n1 = -n1;
-                const bool sharp = unitNormal[t].squaredNorm() > 0 && n1.squaredNorm() > 0 &&
-                                   unitNormal[t].dot(n1) < cosLimit;
+                const bool sharp = unitNormal[t].dot(n1) < cosLimit;
                 const bool border =
                     options.patchBorders && s.trianglePatch[t] != s.trianglePatch[tf];
                 if (sharp || border)

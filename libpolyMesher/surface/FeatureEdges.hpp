@@ -12,9 +12,11 @@
 // Also features, whatever the angle: borders between patches, open edges (one
 // triangle; but not an open edge along another open edge, a seam of unwelded vertices or a
 // T-junction, which is judged by the angle across it), non-manifold edges (more than two
-// triangles), and the feature edges an FMS file carries. Corners are points where three or more
-// feature edges meet or where a chain of feature edges ends. Chains are the feature edges between
-// corners as ordered polylines (closed loops without a corner are chains too).
+// triangles with an area: zero-area triangles are left out of the edges' topology, and the
+// edges round a sliver are then seams), and the feature edges an FMS file carries. Corners are
+// points where three or more feature edges meet or where a chain of feature edges ends. Chains are
+// the feature edges between corners as ordered polylines (closed loops without a corner are chains
+// too).
 #pragma once
 
 #include <array>

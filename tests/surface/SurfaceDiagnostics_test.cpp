@@ -225,6 +225,32 @@ TEST(FeatureEdges, seamsOfUnweldedVerticesAndTJunctionsAreNoFeatures)
     EXPECT_NEAR(sharpLength, 4 * (2.0 + 1.0 + 1.0), 1e-9);
 }
 
+// Collapsed triangles (two equal corners) and zero-area slivers on an edge, as exports leave
+// them, do not make the edge non-manifold: the cube keeps its twelve sharp edges only.
+TEST(FeatureEdges, zeroAreaTrianglesMakeNoNonManifoldEdges)
+{
+    const int n = 2;
+    TriSurface s = test::makeCube(Point(0, 0, 0), Point(1, 1, 1), n);
+    const label nT = s.nTriangles();
+    for (label t = 0; t < nT; t += 2)
+    {
+        const auto tr = s.triangles[t];
+        // Split at the middle of its first edge: a zero-area sliver on that edge and two
+        // halves; and a collapsed triangle on the same edge.
+        const label m = s.nPoints();
+        s.points.push_back(0.5 * (s.points[tr[0]] + s.points[tr[1]]));
+        s.triangles[t] = {tr[0], tr[1], m};
+        s.triangles.push_back({tr[1], tr[2], m});
+        s.triangles.push_back({tr[2], tr[0], m});
+        s.triangles.push_back({tr[0], tr[0], tr[1]});
+        for (int k = 0; k < 3; ++k) s.trianglePatch.push_back(s.trianglePatch[t]);
+    }
+    const FeatureEdges f = findFeatureEdges(s);
+    EXPECT_EQ(f.count(FeatureEdges::nonManifold), 0);
+    EXPECT_EQ(f.count(FeatureEdges::sharp), 12 * n);
+    EXPECT_EQ(f.corners.size(), 8u);
+}
+
 TEST(FeatureEdges, sphereHasNoneAndLoopsAreChains)
 {
     const TriSurface s = test::makeIcoSphere(Point(0, 0, 0), 1, 3);
