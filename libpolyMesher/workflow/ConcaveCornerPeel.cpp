@@ -1,6 +1,7 @@
 #include "workflow/ConcaveCornerPeel.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 namespace pm
@@ -23,12 +24,26 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
         // The nearest triangle is oriented by the template's outward direction, and the
         // triangles around it like it: the surface is taken as consistent locally (a
         // flipped triangle changes only this one decision, never the mesh's validity).
-        const double sign = unitNormal(h.triangle).dot(outward) < 0.0 ? -1.0 : 1.0;
+        // Where the nearest triangle is edge-on to the outward direction (axis-aligned faces
+        // and template), the near triangle most facing it tells the way, so that an
+        // inside-out export is judged as the same surface the right way out.
+        std::vector<label> near;
+        const double radius = std::sqrt(h.distanceSqr) + options.reach * size;
+        double facing = unitNormal(h.triangle).dot(outward);
+        if (std::abs(facing) < 1e-9)
+        {
+            search.trianglesWithinRadius(p, radius, near);
+            for (label ti : near)
+            {
+                const double d = unitNormal(ti).dot(outward);
+                if (std::abs(d) > std::abs(facing)) facing = d;
+            }
+        }
+        const double sign = facing < 0.0 ? -1.0 : 1.0;
         const Vector n = sign * unitNormal(h.triangle);
         const double bar = options.margin * size;
         if ((p - h.point).dot(n) <= bar) return false;
-        std::vector<label> near;
-        search.trianglesWithinRadius(p, std::sqrt(h.distanceSqr) + options.reach * size, near);
+        if (near.empty()) search.trianglesWithinRadius(p, radius, near);
         for (label ti : near)
         {
             const Vector m = sign * unitNormal(ti);

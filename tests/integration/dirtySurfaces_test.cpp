@@ -263,7 +263,8 @@ TEST(DirtySurfaces, FarFieldBoxAroundAnInsideOutBody)
 // (g) A machined T-block exported inside out (every normal into the part, the fluid): the
 // region is the only closed one, and the feature curves' concavity is taken from the mesh, not
 // from the normals, so its two concave edges stay concave (main took 22 of its 24 edges as
-// concave and left points off the surface there).
+// concave, and with the concave-corner peel's orientation taken from the normals where the
+// nearest wall is edge-on to the template, left 11 points off the surface there).
 TEST(DirtySurfaces, InsideOutPartKeepsItsConcaveEdges)
 {
     TriSurface s = makeExtrudedPolygon(
@@ -279,6 +280,10 @@ TEST(DirtySurfaces, InsideOutPartKeepsItsConcaveEdges)
         << mesher.output;
     EXPECT_EQ(std::stoi(m[1]), 24);
     EXPECT_EQ(std::stoi(m[2]), 2) << "concave curves of the inside-out T-block";
+    // And the boundary on the surface (main: 11 points off at the concave edges).
+    ASSERT_TRUE(std::regex_search(mesher.output, m, std::regex("; (\\d+) points above 0.05")))
+        << mesher.output;
+    EXPECT_EQ(std::stoi(m[1]), 0) << "points off the surface";
     expectValid(meshAndCheck(dir), 4.5, 0.01);
     if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }

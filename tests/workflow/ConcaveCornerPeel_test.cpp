@@ -71,6 +71,22 @@ TEST(ConcaveCornerPeel, VertexInTheSolidsCornerIsPeeledWhateverTheOrientation)
     }
 }
 
+// The outward direction edge-on to the nearest wall (axis-aligned faces and template, as on
+// a machined part): the near wall it faces tells the orientation, so the vertex in the
+// solid's corner is peeled whichever way the normals point (main peeled it for one only).
+TEST(ConcaveCornerPeel, EdgeOnNearestWallIsJudgedTheSameEitherWayOut)
+{
+    for (bool flip : {false, true})
+    {
+        const TriSurface s = concaveCorner(flip);
+        const SurfaceSearch search(s);
+        const BeyondSurface beyond = concaveCornerTest(s, search);
+        // Nearest wall x = 0 (0.4 away), outward along z: edge-on to it.
+        EXPECT_TRUE(beyond(Point(0.4, 0, 0.5), Vector(0, 0, 1), 0.5)) << "flip " << flip;
+        EXPECT_FALSE(beyond(Point(-0.4, 0, -0.5), Vector(0, 0, 1), 0.5)) << "flip " << flip;
+    }
+}
+
 TEST(ConcaveCornerPeel, VertexBeyondAFlatWallFarFromAnyCornerKeepsItsCell)
 {
     const TriSurface s = concaveCorner(false);
