@@ -700,6 +700,10 @@ def judge(r):
             not r["verdict"].startswith("crash")
         return "ok (refused)" if ok else "BAD: " + ("meshed" if r["rc"] == 0 else r["verdict"])
     if r["rc"] != 0:
+        # A leak with no locationInMesh: nothing closed to mesh, a clear refusal is right.
+        if r["expect"] == "warn" and r["rc"] != "timeout" and not r["wrote"] and \
+                r.get("message") and not r["verdict"].startswith("crash"):
+            return "ok (refused)"
         return "BAD: " + r["verdict"]
     bad = []
     if r["verdict"] != "Mesh OK":
