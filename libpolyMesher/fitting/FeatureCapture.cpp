@@ -470,24 +470,45 @@ label dropShallowCrossings(const TriSurface& s, double featureAngle,
     return static_cast<label>(n - curves.size());
 }
 
-// Per triangle, whether its normal points out of the mesh (+1), into it (-1) or is not seen
-// (0), by the majority of the boundary faces nearest to it (faceTriangle by boundary face).
+// Per triangle, whether its normal points out of the mesh (+1) or into it (-1), by connected
+// part of the surface (triangles joined by edges): the boundary faces nearest to the part's
+// triangles vote (faceTriangle by boundary face), and a part that is mostly inside out is
+// flipped as a whole, as exports flip whole bodies; a part not seen keeps its normals.
 std::vector<signed char> outwardSigns(const PolyMesh& mesh, const TriSurface& s,
                                       const std::vector<label>& faceTriangle,
                                       const FittingGeometry& geom)
 {
     const label nI = mesh.nInternalFaces();
-    std::vector<int> vote(s.nTriangles(), 0);
+    const label nT = s.nTriangles();
+    std::vector<std::array<label, 3>> edgeTri; // (lower point, higher point, triangle)
+    edgeTri.reserve(3 * static_cast<std::size_t>(nT));
+    for (label t = 0; t < nT; ++t)
+        for (int k = 0; k < 3; ++k)
+        {
+            const label a = s.triangles[t][k], b = s.triangles[t][(k + 1) % 3];
+            edgeTri.push_back({std::min(a, b), std::max(a, b), t});
+        }
+    std::sort(edgeTri.begin(), edgeTri.end());
+    std::vector<label> parent(nT);
+    for (label t = 0; t < nT; ++t) parent[t] = t;
+    for (std::size_t i = 1; i < edgeTri.size(); ++i)
+        if (edgeTri[i][0] == edgeTri[i - 1][0] && edgeTri[i][1] == edgeTri[i - 1][1])
+        {
+            const label a = rootOf(parent, edgeTri[i][2]), b = rootOf(parent, edgeTri[i - 1][2]);
+            if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+    // Roots link to lower triangles, so one ascending pass flattens the forest.
+    for (label t = 0; t < nT; ++t) parent[t] = parent[parent[t]];
+    std::vector<double> vote(nT, 0.0);
     for (std::size_t b = 0; b < faceTriangle.size(); ++b)
     {
         const label t = faceTriangle[b];
         if (t == noLabel) continue;
         const double o = geom.faceAreas[nI + static_cast<label>(b)].dot(s.areaNormal(t));
-        vote[t] += o > 0 ? 1 : (o < 0 ? -1 : 0);
+        vote[parent[t]] += o > 0 ? 1.0 : (o < 0 ? -1.0 : 0.0);
     }
-    std::vector<signed char> sign(vote.size(), 0);
-    for (std::size_t t = 0; t < vote.size(); ++t)
-        sign[t] = vote[t] > 0 ? 1 : (vote[t] < 0 ? -1 : 0);
+    std::vector<signed char> sign(nT, 1);
+    for (label t = 0; t < nT; ++t) sign[t] = vote[parent[t]] < 0.0 ? -1 : 1;
     return sign;
 }
 

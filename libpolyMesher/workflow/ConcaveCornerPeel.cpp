@@ -10,8 +10,15 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
                                 const ConcaveCornerPeelOptions& options)
 {
     const double cornerCos = std::cos(options.cornerAngle * pi / 180.0);
-    return
-        [&surface, &search, options, cornerCos](const Point& p, const Vector& outward, double size)
+    // The surface's overall orientation, by its signed volume: normals out of what it
+    // encloses (+1) or into it (-1, an inside-out export). It decides where the nearest
+    // triangle is edge-on to the template's outward direction.
+    double volume = 0.0;
+    for (const auto& tr : surface.triangles)
+        volume += surface.points[tr[0]].dot(surface.points[tr[1]].cross(surface.points[tr[2]]));
+    const double overall = volume < 0.0 ? -1.0 : 1.0;
+    return [&surface, &search, options, cornerCos, overall](const Point& p, const Vector& outward,
+                                                            double size)
     {
         const NearestHit h = search.nearest(p, 4.0 * size * size);
         if (!h.hit()) return false;
@@ -24,26 +31,15 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
         // The nearest triangle is oriented by the template's outward direction, and the
         // triangles around it like it: the surface is taken as consistent locally (a
         // flipped triangle changes only this one decision, never the mesh's validity).
-        // Where the nearest triangle is edge-on to the outward direction (axis-aligned faces
-        // and template), the near triangle most facing it tells the way, so that an
+        // Edge-on (axis-aligned faces and template) the overall orientation decides, so an
         // inside-out export is judged as the same surface the right way out.
-        std::vector<label> near;
-        const double radius = std::sqrt(h.distanceSqr) + options.reach * size;
-        double facing = unitNormal(h.triangle).dot(outward);
-        if (std::abs(facing) < 1e-9)
-        {
-            search.trianglesWithinRadius(p, radius, near);
-            for (label ti : near)
-            {
-                const double d = unitNormal(ti).dot(outward);
-                if (std::abs(d) > std::abs(facing)) facing = d;
-            }
-        }
-        const double sign = facing < 0.0 ? -1.0 : 1.0;
+        const double facing = unitNormal(h.triangle).dot(outward);
+        const double sign = std::abs(facing) < 1e-9 ? overall : (facing < 0.0 ? -1.0 : 1.0);
         const Vector n = sign * unitNormal(h.triangle);
         const double bar = options.margin * size;
         if ((p - h.point).dot(n) <= bar) return false;
-        if (near.empty()) search.trianglesWithinRadius(p, radius, near);
+        std::vector<label> near;
+        search.trianglesWithinRadius(p, std::sqrt(h.distanceSqr) + options.reach * size, near);
         for (label ti : near)
         {
             const Vector m = sign * unitNormal(ti);

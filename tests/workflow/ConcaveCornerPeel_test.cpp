@@ -3,6 +3,7 @@
 // surface's orientation (all triangles reversed) does not matter.
 #include <gtest/gtest.h>
 
+#include "surface/SurfacePrimitives.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "surface/TriSurface.hpp"
 #include "workflow/ConcaveCornerPeel.hpp"
@@ -72,18 +73,22 @@ TEST(ConcaveCornerPeel, VertexInTheSolidsCornerIsPeeledWhateverTheOrientation)
 }
 
 // The outward direction edge-on to the nearest wall (axis-aligned faces and template, as on
-// a machined part): the near wall it faces tells the orientation, so the vertex in the
-// solid's corner is peeled whichever way the normals point (main peeled it for one only).
+// a machined part): the surface's overall orientation decides, so the vertex in the solid's
+// corner of a closed L-shaped block is peeled whichever way its normals point (main peeled
+// it for the right way out only).
 TEST(ConcaveCornerPeel, EdgeOnNearestWallIsJudgedTheSameEitherWayOut)
 {
     for (bool flip : {false, true})
     {
-        const TriSurface s = concaveCorner(flip);
+        TriSurface s =
+            makeExtrudedPolygon({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 0, 1, "block");
+        if (flip) flipAll(s);
         const SurfaceSearch search(s);
         const BeyondSurface beyond = concaveCornerTest(s, search);
-        // Nearest wall x = 0 (0.4 away), outward along z: edge-on to it.
-        EXPECT_TRUE(beyond(Point(0.4, 0, 0.5), Vector(0, 0, 1), 0.5)) << "flip " << flip;
-        EXPECT_FALSE(beyond(Point(-0.4, 0, -0.5), Vector(0, 0, 1), 0.5)) << "flip " << flip;
+        // Beyond the concave edge at x = y = 1: nearest wall x = 1 (0.4 away), outward along y.
+        EXPECT_TRUE(beyond(Point(1.4, 1.5, 0.5), Vector(0, 1, 0), 0.5)) << "flip " << flip;
+        // Inside the block: kept.
+        EXPECT_FALSE(beyond(Point(0.6, 1.5, 0.5), Vector(0, 1, 0), 0.5)) << "flip " << flip;
     }
 }
 
