@@ -1,6 +1,7 @@
 #include "workflow/ConcaveCornerPeel.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 namespace pm
@@ -9,8 +10,15 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
                                 const ConcaveCornerPeelOptions& options)
 {
     const double cornerCos = std::cos(options.cornerAngle * pi / 180.0);
-    return
-        [&surface, &search, options, cornerCos](const Point& p, const Vector& outward, double size)
+    // The surface's overall orientation, by its signed volume: normals out of what it
+    // encloses (+1) or into it (-1, an inside-out export). It decides where the nearest
+    // triangle is edge-on to the template's outward direction.
+    double volume = 0.0;
+    for (const auto& tr : surface.triangles)
+        volume += surface.points[tr[0]].dot(surface.points[tr[1]].cross(surface.points[tr[2]]));
+    const double overall = volume < 0.0 ? -1.0 : 1.0;
+    return [&surface, &search, options, cornerCos, overall](const Point& p, const Vector& outward,
+                                                            double size)
     {
         const NearestHit h = search.nearest(p, 4.0 * size * size);
         if (!h.hit()) return false;
@@ -23,7 +31,10 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
         // The nearest triangle is oriented by the template's outward direction, and the
         // triangles around it like it: the surface is taken as consistent locally (a
         // flipped triangle changes only this one decision, never the mesh's validity).
-        const double sign = unitNormal(h.triangle).dot(outward) < 0.0 ? -1.0 : 1.0;
+        // Edge-on (axis-aligned faces and template) the overall orientation decides, so an
+        // inside-out export is judged as the same surface the right way out.
+        const double facing = unitNormal(h.triangle).dot(outward);
+        const double sign = std::abs(facing) < 1e-9 ? overall : (facing < 0.0 ? -1.0 : 1.0);
         const Vector n = sign * unitNormal(h.triangle);
         const double bar = options.margin * size;
         if ((p - h.point).dot(n) <= bar) return false;

@@ -162,6 +162,95 @@ TEST(FeatureEdges, cubeHasTwelveChainsAndEightCorners)
     EXPECT_DOUBLE_EQ(FeatureEdgeOptions::fromIncludedAngle(150).featureAngle, 30);
 }
 
+// CAD seams: vertices not welded (each triangle with its own corners, moved by 1e-5) and a
+// T-junction (one triangle split at the middle of an edge its neighbour keeps whole) leave
+// open edges along other open edges. They are no open edges of the body: only the cube's
+// twelve sharp edges are features, each once.
+TEST(FeatureEdges, seamsOfUnweldedVerticesAndTJunctionsAreNoFeatures)
+{
+    const int n = 3;
+    const TriSurface cube = test::makeCube(Point(0, 0, 0), Point(2, 1, 1), n);
+    TriSurface loose;
+    loose.patches = cube.patches;
+    unsigned seed = 1;
+    auto jitter = [&seed]()
+    {
+        seed = seed * 1103515245u + 12345u;
+        return 1e-5 * (double((seed >> 8) % 2001) / 1000.0 - 1.0);
+    };
+    for (label t = 0; t < cube.nTriangles(); ++t)
+    {
+        std::array<label, 3> tri;
+        for (int k = 0; k < 3; ++k)
+        {
+            tri[k] = loose.nPoints();
+            loose.points.push_back(cube.points[cube.triangles[t][k]] +
+                                   Point(jitter(), jitter(), jitter()));
+        }
+        loose.triangles.push_back(tri);
+        loose.trianglePatch.push_back(cube.trianglePatch[t]);
+    }
+    const FeatureEdges fl = findFeatureEdges(loose);
+    EXPECT_EQ(fl.count(FeatureEdges::open), 0);
+    EXPECT_EQ(fl.count(FeatureEdges::sharp), 12 * n);
+    EXPECT_EQ(fl.nEdges(), 12 * n);
+    EXPECT_FALSE(fl.seams.empty());
+
+    // T-junctions: every triangle split at the middle of its first edge, whether or not the
+    // neighbour across it is split at the same point.
+    TriSurface tj;
+    tj.patches = cube.patches;
+    tj.points = cube.points;
+    for (label t = 0; t < cube.nTriangles(); ++t)
+    {
+        const auto& tr = cube.triangles[t];
+        if (t % 3 == 0)
+        {
+            const label m = tj.nPoints();
+            tj.points.push_back(0.5 * (cube.points[tr[0]] + cube.points[tr[1]]));
+            tj.triangles.push_back({tr[0], m, tr[2]});
+            tj.triangles.push_back({m, tr[1], tr[2]});
+            tj.trianglePatch.push_back(cube.trianglePatch[t]);
+        }
+        else
+            tj.triangles.push_back(tr);
+        tj.trianglePatch.push_back(cube.trianglePatch[t]);
+    }
+    const FeatureEdges ft = findFeatureEdges(tj);
+    EXPECT_EQ(ft.count(FeatureEdges::open), 0);
+    // Each sharp segment once: split ones count as two halves, the unsplit edge along them
+    // is left out.
+    double sharpLength = 0.0;
+    for (const auto& e : ft.edges) sharpLength += (tj.points[e[1]] - tj.points[e[0]]).norm();
+    EXPECT_NEAR(sharpLength, 4 * (2.0 + 1.0 + 1.0), 1e-9);
+}
+
+// Collapsed triangles (two equal corners) and zero-area slivers on an edge, as exports leave
+// them, do not make the edge non-manifold: the cube keeps its twelve sharp edges only.
+TEST(FeatureEdges, zeroAreaTrianglesMakeNoNonManifoldEdges)
+{
+    const int n = 2;
+    TriSurface s = test::makeCube(Point(0, 0, 0), Point(1, 1, 1), n);
+    const label nT = s.nTriangles();
+    for (label t = 0; t < nT; t += 2)
+    {
+        const auto tr = s.triangles[t];
+        // Split at the middle of its first edge: a zero-area sliver on that edge and two
+        // halves; and a collapsed triangle on the same edge.
+        const label m = s.nPoints();
+        s.points.push_back(0.5 * (s.points[tr[0]] + s.points[tr[1]]));
+        s.triangles[t] = {tr[0], tr[1], m};
+        s.triangles.push_back({tr[1], tr[2], m});
+        s.triangles.push_back({tr[2], tr[0], m});
+        s.triangles.push_back({tr[0], tr[0], tr[1]});
+        for (int k = 0; k < 3; ++k) s.trianglePatch.push_back(s.trianglePatch[t]);
+    }
+    const FeatureEdges f = findFeatureEdges(s);
+    EXPECT_EQ(f.count(FeatureEdges::nonManifold), 0);
+    EXPECT_EQ(f.count(FeatureEdges::sharp), 12 * n);
+    EXPECT_EQ(f.corners.size(), 8u);
+}
+
 TEST(FeatureEdges, sphereHasNoneAndLoopsAreChains)
 {
     const TriSurface s = test::makeIcoSphere(Point(0, 0, 0), 1, 3);

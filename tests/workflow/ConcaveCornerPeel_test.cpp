@@ -3,6 +3,7 @@
 // surface's orientation (all triangles reversed) does not matter.
 #include <gtest/gtest.h>
 
+#include "surface/SurfacePrimitives.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "surface/TriSurface.hpp"
 #include "workflow/ConcaveCornerPeel.hpp"
@@ -68,6 +69,26 @@ TEST(ConcaveCornerPeel, VertexInTheSolidsCornerIsPeeledWhateverTheOrientation)
         EXPECT_FALSE(beyond(Point(0.1, 0, 0.1), out, 0.5)) << "flip " << flip;
         // On the mesh's side of both walls, the boundary beyond them: kept.
         EXPECT_FALSE(beyond(Point(-0.4, 0, -0.5), out, 0.5)) << "flip " << flip;
+    }
+}
+
+// The outward direction edge-on to the nearest wall (axis-aligned faces and template, as on
+// a machined part): the surface's overall orientation decides, so the vertex in the solid's
+// corner of a closed L-shaped block is peeled whichever way its normals point (main peeled
+// it for the right way out only).
+TEST(ConcaveCornerPeel, EdgeOnNearestWallIsJudgedTheSameEitherWayOut)
+{
+    for (bool flip : {false, true})
+    {
+        TriSurface s =
+            makeExtrudedPolygon({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}}, 0, 1, "block");
+        if (flip) flipAll(s);
+        const SurfaceSearch search(s);
+        const BeyondSurface beyond = concaveCornerTest(s, search);
+        // Beyond the concave edge at x = y = 1: nearest wall x = 1 (0.4 away), outward along y.
+        EXPECT_TRUE(beyond(Point(1.4, 1.5, 0.5), Vector(0, 1, 0), 0.5)) << "flip " << flip;
+        // Inside the block: kept.
+        EXPECT_FALSE(beyond(Point(0.6, 1.5, 0.5), Vector(0, 1, 0), 0.5)) << "flip " << flip;
     }
 }
 
