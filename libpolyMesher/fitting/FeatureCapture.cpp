@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
@@ -55,7 +56,8 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
             edgeTri.push_back({{std::min(a, b), std::max(a, b)}, t});
         }
     }
-    std::sort(edgeTri.begin(), edgeTri.end());
+    // In parallel: the same order as a serial sort (the entries are distinct or equal).
+    tbb::parallel_sort(edgeTri.begin(), edgeTri.end());
     auto isFeature = [&](const std::array<label, 2>& e)
     { return std::binary_search(sf.edges.begin(), sf.edges.end(), e); };
     // Union-find over triangles joined by a non-feature edge.
@@ -551,7 +553,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     res.nCorners = static_cast<label>(sf.corners.size());
     res.nRegions = sf.nRegions;
     SurfaceIntersections crossings;
-    if (options.followCrossings) crossings = surfaceIntersections(s);
+    if (options.followCrossings) crossings = surfaceIntersections(s, surface.search());
     res.nCrossingCurves = static_cast<label>(crossings.curves.size());
     res.nShallowCrossings = dropShallowCrossings(s, options.featureAngle, crossings.curves);
     if (sf.edges.empty() && crossings.curves.empty()) return res;

@@ -66,12 +66,34 @@ std::array<std::size_t, 4> loopCuts(const std::vector<double>& arc)
 FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<label>>& chains)
 {
     FeatureCurves fc;
-    // Triangles of each edge, for the convexity of the curves.
-    std::map<std::pair<label, label>, std::vector<label>> edgeTris;
-    for (label t = 0; t < s.nTriangles(); ++t)
+    // Triangles of each edge of the chains (ascending), for the convexity of the curves:
+    // of the chains' edges only (a map of every edge of the surface was 90 bytes an edge,
+    // half a gigabyte and most of the feature stage's time on a 5-million-triangle surface).
+    std::vector<std::pair<label, label>> chainEdges;
+    for (const std::vector<label>& sp : chains)
+        for (std::size_t i = 1; i < sp.size(); ++i)
+            chainEdges.push_back(std::minmax(sp[i - 1], sp[i]));
+    std::sort(chainEdges.begin(), chainEdges.end());
+    chainEdges.erase(std::unique(chainEdges.begin(), chainEdges.end()), chainEdges.end());
+    auto chainEdge = [&](label a, label b) -> label
     {
-        const auto& tr = s.triangles[t];
-        for (int k = 0; k < 3; ++k) edgeTris[std::minmax(tr[k], tr[(k + 1) % 3])].push_back(t);
+        const std::pair<label, label> e(std::min(a, b), std::max(a, b));
+        const auto it = std::lower_bound(chainEdges.begin(), chainEdges.end(), e);
+        return it != chainEdges.end() && *it == e ? static_cast<label>(it - chainEdges.begin())
+                                                  : noLabel;
+    };
+    std::vector<std::vector<label>> edgeTris(chainEdges.size());
+    if (!chainEdges.empty())
+    {
+        for (label t = 0; t < s.nTriangles(); ++t)
+        {
+            const auto& tr = s.triangles[t];
+            for (int k = 0; k < 3; ++k)
+            {
+                const label e = chainEdge(tr[k], tr[(k + 1) % 3]);
+                if (e != noLabel) edgeTris[e].push_back(t);
+            }
+        }
     }
     auto normal = [&](label t)
     {
@@ -105,9 +127,9 @@ FeatureCurves featureCurves(const TriSurface& s, const std::vector<std::vector<l
                                             : c.arcLength.back() +
                                                   (s.points[sp[i]] - s.points[sp[i - 1]]).norm());
             if (i == from) continue;
-            const auto it = edgeTris.find(std::minmax(sp[i - 1], sp[i]));
-            if (it == edgeTris.end() || it->second.size() != 2) continue;
-            const label t1 = it->second[0], t2 = it->second[1];
+            const std::vector<label>& tris = edgeTris[chainEdge(sp[i - 1], sp[i])];
+            if (tris.size() != 2) continue;
+            const label t1 = tris[0], t2 = tris[1];
             // Outward normals: the meshed side is behind them; the edge is concave from
             // there when each triangle lies in front of the other's plane.
             const double side = (centre(t2) - centre(t1)).dot(normal(t1));

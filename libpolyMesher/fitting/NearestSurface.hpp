@@ -17,6 +17,9 @@ public:
     virtual const TriSurface& surface() const = 0;
     // Must be safe to call from many threads at once.
     virtual NearestHit nearest(const Point& p) const = 0;
+    // The search structure behind it, if it has one (other queries of the surface reuse it
+    // instead of building their own: a second one of a large surface doubled its memory).
+    virtual const SurfaceSearch* search() const { return nullptr; }
 };
 
 // Closest point to p on triangle (a, b, c), by its Voronoi regions.
@@ -43,6 +46,7 @@ public:
     explicit SearchNearest(const SurfaceSearch& search) : search_(search) {}
     const TriSurface& surface() const override { return search_.surface(); }
     NearestHit nearest(const Point& p) const override;
+    const SurfaceSearch* search() const override { return &search_; }
 
 private:
     const SurfaceSearch& search_;

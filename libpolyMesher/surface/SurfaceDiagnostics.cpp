@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <iomanip>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <ostream>
@@ -73,77 +74,93 @@ OMesh buildOpenMesh(const TriSurface& s, std::vector<char>& accepted)
 }
 } // namespace
 
-std::vector<std::array<label, 2>> selfIntersectingPairs(const TriSurface& s)
+std::vector<std::array<label, 2>> selfIntersectingPairs(const TriSurface& s,
+                                                        const SurfaceSearch* givenSearch)
 {
     const label n = s.nTriangles();
-    std::vector<std::vector<label>> partners(n);
     if (n == 0) return {};
-    SurfaceSearch search(s);
+    std::unique_ptr<SurfaceSearch> ownSearch;
+    if (!givenSearch || &givenSearch->surface() != &s)
+        ownSearch = std::make_unique<SurfaceSearch>(s);
+    const SurfaceSearch& search = ownSearch ? *ownSearch : *givenSearch;
     const double scale = s.bounds().mag();
     Progress progress("Self-intersection test", n);
+    // The pairs of each block of triangles, in order: a list per triangle was 24 bytes a
+    // triangle, nearly all empty.
+    constexpr label blockSize = 256;
+    std::vector<std::vector<std::array<label, 2>>> blockPairs((n + blockSize - 1) / blockSize);
     tbb::parallel_for(
-        tbb::blocked_range<label>(0, n, 256),
-        [&](const tbb::blocked_range<label>& range)
+        tbb::blocked_range<label>(0, static_cast<label>(blockPairs.size())),
+        [&](const tbb::blocked_range<label>& blocks)
         {
-            std::vector<label> cand;
-            for (label i = range.begin(); i != range.end(); ++i)
+            std::vector<label> cand, partners;
+            for (label b = blocks.begin(); b != blocks.end(); ++b)
             {
-                const auto& fi = s.triangles[i];
-                BoundBox bi;
-                for (label v : fi) bi.add(s.points[v]);
-                cand.clear();
-                search.trianglesInBox(bi, cand);
-                const Point* A[3] = {&s.points[fi[0]], &s.points[fi[1]], &s.points[fi[2]]};
-                // Tolerance of the orientation signs: volumes below it are "flat".
-                const double len = std::max({(*A[1] - *A[0]).norm(), (*A[2] - *A[1]).norm(),
-                                             (*A[0] - *A[2]).norm(), 1e-300});
-                for (label j : cand)
+                const label first = b * blockSize, last = std::min(n, first + blockSize);
+                for (label i = first; i != last; ++i)
                 {
-                    if (j <= i) continue;
-                    const auto& fj = s.triangles[j];
-                    int shared = 0;
-                    int sharedI = -1, sharedJ = -1;
-                    for (int a = 0; a < 3; ++a)
-                        for (int b = 0; b < 3; ++b)
-                            if (fi[a] == fj[b])
-                            {
-                                ++shared;
-                                sharedI = a;
-                                sharedJ = b;
-                            }
-                    if (shared >= 2) continue;
-                    const Point* B[3] = {&s.points[fj[0]], &s.points[fj[1]], &s.points[fj[2]]};
-                    const double lenJ = std::max(
-                        {(*B[1] - *B[0]).norm(), (*B[2] - *B[1]).norm(), (*B[0] - *B[2]).norm()});
-                    const double l = std::max(len, lenJ);
-                    const double tol = 1e-12 * l * l * std::max(l, 1e-3 * scale);
-                    bool hit = false;
-                    if (shared == 0)
+                    const auto& fi = s.triangles[i];
+                    BoundBox bi;
+                    for (label v : fi) bi.add(s.points[v]);
+                    cand.clear();
+                    partners.clear();
+                    // Boxes only: the tests below decide, and a triangle that crosses this one
+                    // overlaps its box.
+                    search.trianglesNearBox(bi, cand);
+                    const Point* A[3] = {&s.points[fi[0]], &s.points[fi[1]], &s.points[fi[2]]};
+                    // Tolerance of the orientation signs: volumes below it are "flat".
+                    const double len = std::max({(*A[1] - *A[0]).norm(), (*A[2] - *A[1]).norm(),
+                                                 (*A[0] - *A[2]).norm(), 1e-300});
+                    for (label j : cand)
                     {
-                        for (int k = 0; k < 3 && !hit; ++k)
-                            hit = tri::segmentCrossesTriangleStrict(*A[k], *A[(k + 1) % 3], *B[0],
+                        if (j <= i) continue;
+                        const auto& fj = s.triangles[j];
+                        int shared = 0;
+                        int sharedI = -1, sharedJ = -1;
+                        for (int a = 0; a < 3; ++a)
+                            for (int b = 0; b < 3; ++b)
+                                if (fi[a] == fj[b])
+                                {
+                                    ++shared;
+                                    sharedI = a;
+                                    sharedJ = b;
+                                }
+                        if (shared >= 2) continue;
+                        const Point* B[3] = {&s.points[fj[0]], &s.points[fj[1]], &s.points[fj[2]]};
+                        const double lenJ =
+                            std::max({(*B[1] - *B[0]).norm(), (*B[2] - *B[1]).norm(),
+                                      (*B[0] - *B[2]).norm()});
+                        const double l = std::max(len, lenJ);
+                        const double tol = 1e-12 * l * l * std::max(l, 1e-3 * scale);
+                        bool hit = false;
+                        if (shared == 0)
+                        {
+                            for (int k = 0; k < 3 && !hit; ++k)
+                                hit = tri::segmentCrossesTriangleStrict(*A[k], *A[(k + 1) % 3],
+                                                                        *B[0], *B[1], *B[2], tol) ||
+                                      tri::segmentCrossesTriangleStrict(*B[k], *B[(k + 1) % 3],
+                                                                        *A[0], *A[1], *A[2], tol);
+                        }
+                        else
+                        {
+                            // The edge opposite the shared point, of each triangle.
+                            hit = tri::segmentCrossesTriangleStrict(*A[(sharedI + 1) % 3],
+                                                                    *A[(sharedI + 2) % 3], *B[0],
                                                                     *B[1], *B[2], tol) ||
-                                  tri::segmentCrossesTriangleStrict(*B[k], *B[(k + 1) % 3], *A[0],
+                                  tri::segmentCrossesTriangleStrict(*B[(sharedJ + 1) % 3],
+                                                                    *B[(sharedJ + 2) % 3], *A[0],
                                                                     *A[1], *A[2], tol);
+                        }
+                        if (hit) partners.push_back(j);
                     }
-                    else
-                    {
-                        // The edge opposite the shared point, of each triangle.
-                        hit = tri::segmentCrossesTriangleStrict(*A[(sharedI + 1) % 3],
-                                                                *A[(sharedI + 2) % 3], *B[0], *B[1],
-                                                                *B[2], tol) ||
-                              tri::segmentCrossesTriangleStrict(*B[(sharedJ + 1) % 3],
-                                                                *B[(sharedJ + 2) % 3], *A[0], *A[1],
-                                                                *A[2], tol);
-                    }
-                    if (hit) partners[i].push_back(j);
+                    std::sort(partners.begin(), partners.end());
+                    for (label j : partners) blockPairs[b].push_back({i, j});
                 }
+                progress.advance(static_cast<std::int64_t>(last - first));
             }
-            progress.advance(static_cast<std::int64_t>(range.size()));
         });
     std::vector<std::array<label, 2>> pairs;
-    for (label i = 0; i < n; ++i)
-        for (label j : partners[i]) pairs.push_back({i, j});
+    for (const auto& bp : blockPairs) pairs.insert(pairs.end(), bp.begin(), bp.end());
     return pairs;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "surface/SurfaceSearch.hpp"
 #include "surface/TriSurface.hpp"
 
 namespace pm
@@ -76,7 +77,9 @@ void printDiagnostics(std::ostream& os, const SurfaceDiagnostics& d);
 // the other; triangles sharing one point when an edge opposite the shared point does;
 // triangles sharing an edge are not tested (only a coplanar fold could intersect them).
 // Sorted, independent of the thread count.
-std::vector<std::array<label, 2>> selfIntersectingPairs(const TriSurface& s);
+// search (may be null): a SurfaceSearch of s to use instead of building one.
+std::vector<std::array<label, 2>> selfIntersectingPairs(const TriSurface& s,
+                                                        const SurfaceSearch* search = nullptr);
 
 // Area-weighted vertex normals: OpenMesh's on the manifold part it can hold, the flat
 // arrays' sums elsewhere (points of rejected triangles). nRejected returns how many

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <tuple>
 
+#include <tbb/parallel_sort.h>
+
 namespace pm
 {
 SurfaceEdges::SurfaceEdges(const TriSurface& s)
@@ -25,9 +27,10 @@ SurfaceEdges::SurfaceEdges(const TriSurface& s)
             sides.push_back({std::min(p, q), std::max(p, q), t, k});
         }
     }
-    std::sort(sides.begin(), sides.end(),
-              [](const Side& x, const Side& y)
-              { return std::tie(x.a, x.b, x.tri, x.k) < std::tie(y.a, y.b, y.tri, y.k); });
+    // In parallel: the sides are distinct, so the order is that of a serial sort.
+    tbb::parallel_sort(sides.begin(), sides.end(),
+                       [](const Side& x, const Side& y)
+                       { return std::tie(x.a, x.b, x.tri, x.k) < std::tie(y.a, y.b, y.tri, y.k); });
     edgeFaceStart.push_back(0);
     for (size_t i = 0; i < sides.size();)
     {

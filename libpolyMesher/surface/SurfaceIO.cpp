@@ -3,11 +3,13 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <unistd.h>
@@ -84,6 +86,110 @@ private:
     int lineNo_ = 0;
 };
 
+// Lines of a file read a block at a time, so a large ascii surface is never held whole (a
+// 1.7 GB STL of 5 million triangles was most of the reader's peak). A line stays valid until
+// the next call; one longer than the block grows the block.
+class FileLineReader
+{
+public:
+    FileLineReader(const fs::path& file, const std::string& src) : in_(file, std::ios::binary)
+    {
+        if (!in_) fatalIn(src, 0, "cannot open surface file for reading");
+        buf_.resize(std::size_t(1) << 22);
+    }
+    bool next(std::string_view& line)
+    {
+        for (;;)
+        {
+            const char* from = buf_.data() + pos_;
+            if (const void* nl = std::memchr(from, '\n', end_ - pos_))
+            {
+                const char* stop = static_cast<const char*>(nl);
+                line = std::string_view(from, static_cast<std::size_t>(stop - from));
+                pos_ = static_cast<std::size_t>(stop - buf_.data()) + 1;
+                ++lineNo_;
+                return true;
+            }
+            if (eof_)
+            {
+                if (pos_ >= end_) return false;
+                line = std::string_view(from, end_ - pos_);
+                pos_ = end_;
+                ++lineNo_;
+                return true;
+            }
+            // The partial line to the front, then the next block behind it.
+            std::memmove(buf_.data(), from, end_ - pos_);
+            end_ -= pos_;
+            pos_ = 0;
+            if (end_ == buf_.size()) buf_.resize(2 * buf_.size());
+            in_.read(buf_.data() + end_, static_cast<std::streamsize>(buf_.size() - end_));
+            const std::size_t got = static_cast<std::size_t>(in_.gcount());
+            end_ += got;
+            eof_ = got == 0 || !in_;
+        }
+    }
+    int lineNo() const { return lineNo_; }
+
+private:
+    std::ifstream in_;
+    std::string buf_;
+    std::size_t pos_ = 0, end_ = 0;
+    bool eof_ = false;
+    int lineNo_ = 0;
+};
+
+// Points of a surface being read, each distinct position once: STL repeats a vertex's
+// coordinates in every triangle round it (six times on a closed surface), and the repeats
+// are bit for bit equal, so they are joined as they are read (open addressing on the
+// coordinates) instead of held until the tolerance merge. The merge after it finds what it
+// found before: a repeat always joins the point its first occurrence joined.
+class ExactPointWelder
+{
+public:
+    explicit ExactPointWelder(std::vector<Point>& points) : points_(points) { rehash(1u << 16); }
+    label add(const Point& p)
+    {
+        if (2 * (points_.size() + 1) > slots_.size()) rehash(2 * slots_.size());
+        std::size_t i = hash(p) & (slots_.size() - 1);
+        for (; slots_[i] != noLabel; i = (i + 1) & (slots_.size() - 1))
+        {
+            if (points_[slots_[i]] == p) return slots_[i];
+        }
+        slots_[i] = static_cast<label>(points_.size());
+        points_.push_back(p);
+        return slots_[i];
+    }
+
+private:
+    static std::size_t hash(const Point& p)
+    {
+        std::uint64_t h = 0x9E3779B97F4A7C15ull;
+        for (int d = 0; d < 3; ++d)
+        {
+            // +0.0 for -0.0: they compare equal, so they must meet in one slot.
+            const double x = p[d] == 0.0 ? 0.0 : p[d];
+            std::uint64_t b;
+            std::memcpy(&b, &x, sizeof b);
+            h = (h ^ b) * 0xBF58476D1CE4E5B9ull;
+            h ^= h >> 31;
+        }
+        return static_cast<std::size_t>(h);
+    }
+    void rehash(std::size_t n)
+    {
+        slots_.assign(n, noLabel);
+        for (std::size_t k = 0; k < points_.size(); ++k)
+        {
+            std::size_t i = hash(points_[k]) & (n - 1);
+            while (slots_[i] != noLabel) i = (i + 1) & (n - 1);
+            slots_[i] = static_cast<label>(k);
+        }
+    }
+    std::vector<Point>& points_;
+    std::vector<label> slots_;
+};
+
 // Whitespace-separated words of one line.
 class Words
 {
@@ -111,13 +217,14 @@ private:
     size_t pos_ = 0;
 };
 
+// ASCII case folding, as std::tolower in the C locale but inline (the call was a tenth of
+// reading a large ascii STL, three keyword tests per line).
 bool iequals(std::string_view a, std::string_view b)
 {
     if (a.size() != b.size()) return false;
+    auto fold = [](char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; };
     for (size_t i = 0; i < a.size(); ++i)
-        if (std::tolower(static_cast<unsigned char>(a[i])) !=
-            std::tolower(static_cast<unsigned char>(b[i])))
-            return false;
+        if (fold(a[i]) != fold(b[i])) return false;
     return true;
 }
 
@@ -177,7 +284,19 @@ std::string readFileBytes(const fs::path& file)
 {
     std::ifstream in(file, std::ios::binary);
     if (!in) fatalIn(file.string(), 0, "cannot open surface file for reading");
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // In one read of the file's size: char by char into a growing string was slow and held
+    // up to twice the file while it grew.
+    std::error_code ec;
+    const std::uintmax_t size = fs::file_size(file, ec);
+    std::string bytes;
+    if (!ec)
+    {
+        bytes.resize(static_cast<std::size_t>(size));
+        in.read(bytes.data(), static_cast<std::streamsize>(size));
+        bytes.resize(static_cast<std::size_t>(in.gcount()));
+    }
+    else
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     if (bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
         static_cast<unsigned char>(bytes[1]) == 0x8b)
     {
@@ -247,10 +366,13 @@ void validateSurface(const TriSurface& s, const std::string& src)
 
 // --------------------------------------------------------------------------------- STL
 
-TriSurface parseStlAscii(std::string_view text, const std::string& src)
+namespace
 {
-    TriSurface s;
-    LineReader lines(text);
+// The ascii STL grammar over any line source, into s (empty); weld (may be null, else on
+// s.points) joins repeated points.
+template <class Lines>
+void parseStlAsciiInto(Lines& lines, const std::string& src, TriSurface& s, ExactPointWelder* weld)
+{
     std::string_view line;
     enum class State
     {
@@ -303,8 +425,13 @@ TriSurface parseStlAscii(std::string_view text, const std::string& src)
             if (nLoopVertices == 3)
                 fatalIn(src, ln, "facet has more than 3 vertices (only triangles are allowed)");
             const Point p = readPointWords(w, src, ln, "vertex");
-            tri[nLoopVertices++] = s.nPoints();
-            s.points.push_back(p);
+            if (weld)
+                tri[nLoopVertices++] = weld->add(p);
+            else
+            {
+                tri[nLoopVertices++] = s.nPoints();
+                s.points.push_back(p);
+            }
         }
         else if (iequals(kw, "endloop"))
         {
@@ -344,37 +471,52 @@ TriSurface parseStlAscii(std::string_view text, const std::string& src)
         fatalIn(src, lines.lineNo(), "unexpected end of file inside a facet");
     if (nSolids == 0) fatalIn(src, 0, "no 'solid' found: not an ascii STL file");
     if (s.triangles.empty()) fatalIn(src, 0, "ascii STL contains no facets");
+}
+} // namespace
+
+TriSurface parseStlAscii(std::string_view text, const std::string& src)
+{
+    LineReader lines(text);
+    TriSurface s;
+    parseStlAsciiInto(lines, src, s, nullptr);
     return s;
 }
 
-TriSurface parseStlBinary(std::string_view bytes, const std::string& src,
-                          const std::string& patchName)
+namespace
 {
-    if (bytes.size() < 84)
+// The triangle count of a binary STL of size bytes whose header is head (84 bytes or
+// fewer, the whole file then), checked against the size.
+std::uint32_t binaryStlCount(std::string_view head, std::uint64_t size, const std::string& src)
+{
+    if (size < 84)
         fatalIn(src, 0,
                 "binary STL needs at least 84 bytes (header and count), file has " +
-                    std::to_string(bytes.size()));
+                    std::to_string(size));
     std::uint32_t n = 0;
-    std::memcpy(&n, bytes.data() + 80, 4);
+    std::memcpy(&n, head.data() + 80, 4);
     const std::uint64_t expected = 84ull + 50ull * n;
-    if (expected != bytes.size())
+    if (expected != size)
         fatalIn(src, 0,
                 "binary STL header says " + std::to_string(n) + " triangles (" +
-                    std::to_string(expected) + " bytes) but the file has " +
-                    std::to_string(bytes.size()) + " bytes");
+                    std::to_string(expected) + " bytes) but the file has " + std::to_string(size) +
+                    " bytes");
     if (n == 0) fatalIn(src, 0, "binary STL contains no triangles");
     if (n > static_cast<std::uint32_t>(std::numeric_limits<label>::max() / 3))
         fatalIn(src, 0, "binary STL has too many triangles for 32-bit labels");
-    TriSurface s;
-    s.patches.push_back({patchName.empty() ? std::string("patch0") : patchName, "patch"});
-    s.points.resize(3 * static_cast<size_t>(n));
-    s.triangles.resize(n);
-    s.trianglePatch.assign(n, 0);
-    const char* p = bytes.data() + 84;
-    for (std::uint32_t t = 0; t < n; ++t, p += 50)
+    return n;
+}
+
+// Triangles first .. first + count of a binary STL from their 50-byte records, appended to s
+// (patch 0); weld (may be null, else on s.points) joins repeated points.
+void appendBinaryStlTriangles(const char* records, std::uint32_t first, std::uint32_t count,
+                              const std::string& src, TriSurface& s, ExactPointWelder* weld)
+{
+    const char* p = records;
+    for (std::uint32_t t = first; t < first + count; ++t, p += 50)
     {
         float v[9];
         std::memcpy(v, p + 12, sizeof(v)); // skip the normal: it is recomputed from the corners
+        std::array<label, 3> tri;
         for (int k = 0; k < 3; ++k)
         {
             const Point q(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
@@ -382,10 +524,102 @@ TriSurface parseStlBinary(std::string_view bytes, const std::string& src,
                 fatalIn(src, 0,
                         "binary STL triangle " + std::to_string(t) +
                             " has a non-finite coordinate");
-            s.points[3 * t + k] = q;
-            s.triangles[t][k] = static_cast<label>(3 * t + k);
+            if (weld)
+                tri[k] = weld->add(q);
+            else
+            {
+                tri[k] = s.nPoints();
+                s.points.push_back(q);
+            }
         }
+        s.triangles.push_back(tri);
+        s.trianglePatch.push_back(0);
     }
+}
+
+// Ascii when the bytes after leading blanks start with "solid", unless the size matches the
+// binary count and the bytes after the 84-byte header are not text (binary files may start
+// with "solid" too). head: the first 600 bytes (or the whole file), size: the file's.
+bool looksLikeAsciiStl(std::string_view head, std::uint64_t size)
+{
+    size_t i = 0;
+    while (i < head.size() && isSpace(head[i])) ++i;
+    const bool startsSolid = head.size() - i >= 5 && iequals(head.substr(i, 5), "solid");
+    if (!startsSolid) return false;
+    bool binarySizeMatches = false;
+    if (size >= 84 && head.size() >= 84)
+    {
+        std::uint32_t n = 0;
+        std::memcpy(&n, head.data() + 80, 4);
+        binarySizeMatches = 84ull + 50ull * n == size;
+    }
+    bool text = true;
+    for (size_t k = 84; k < std::min<size_t>(head.size(), 600); ++k)
+    {
+        const unsigned char c = static_cast<unsigned char>(head[k]);
+        if (c < 9 || (c > 13 && c < 32) || c > 126) text = false;
+    }
+    return !(binarySizeMatches && !text);
+}
+
+bool isGzipFile(const fs::path& file)
+{
+    std::ifstream in(file, std::ios::binary);
+    unsigned char magic[2] = {0, 0};
+    in.read(reinterpret_cast<char*>(magic), 2);
+    return in.gcount() == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+}
+
+// An STL file (not compressed) read as it is parsed, a block at a time, with its repeated
+// points joined; nRead gets the number of vertices in the file.
+TriSurface readStlFile(const fs::path& file, const std::string& src, const std::string& stem,
+                       label& nRead)
+{
+    const std::uint64_t size = fs::file_size(file);
+    if (size == 0) fatalIn(src, 0, "empty file");
+    std::ifstream in(file, std::ios::binary);
+    if (!in) fatalIn(src, 0, "cannot open surface file for reading");
+    std::string head(static_cast<std::size_t>(std::min<std::uint64_t>(size, 600)), '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    TriSurface s;
+    ExactPointWelder weld(s.points);
+    if (looksLikeAsciiStl(head, size))
+    {
+        in.close();
+        FileLineReader lines(file, src);
+        parseStlAsciiInto(lines, src, s, &weld);
+        nRead = 3 * s.nTriangles();
+        return s;
+    }
+    const std::uint32_t n = binaryStlCount(head, size, src);
+    s.patches.push_back({stem.empty() ? std::string("patch0") : stem, "patch"});
+    s.triangles.reserve(n);
+    s.trianglePatch.reserve(n);
+    in.seekg(84);
+    constexpr std::uint32_t block = 1u << 16;
+    std::string records(50 * std::size_t(block), '\0');
+    for (std::uint32_t first = 0; first < n; first += block)
+    {
+        const std::uint32_t count = std::min(block, n - first);
+        in.read(records.data(), 50 * std::streamsize(count));
+        if (in.gcount() != 50 * std::streamsize(count)) fatalIn(src, 0, "read error");
+        appendBinaryStlTriangles(records.data(), first, count, src, s, &weld);
+    }
+    nRead = 3 * s.nTriangles();
+    return s;
+}
+} // namespace
+
+TriSurface parseStlBinary(std::string_view bytes, const std::string& src,
+                          const std::string& patchName)
+{
+    const std::uint32_t n = binaryStlCount(bytes.substr(0, 84), bytes.size(), src);
+    TriSurface s;
+    s.patches.push_back({patchName.empty() ? std::string("patch0") : patchName, "patch"});
+    s.points.reserve(3 * static_cast<size_t>(n));
+    s.triangles.reserve(n);
+    s.trianglePatch.reserve(n);
+    appendBinaryStlTriangles(bytes.data() + 84, 0, n, src, s, nullptr);
     return s;
 }
 
@@ -393,28 +627,7 @@ TriSurface parseStl(std::string_view bytes, const std::string& src,
                     const std::string& binaryPatchName)
 {
     if (bytes.empty()) fatalIn(src, 0, "empty file");
-    size_t i = 0;
-    while (i < bytes.size() && isSpace(bytes[i])) ++i;
-    const bool startsSolid = bytes.size() - i >= 5 && iequals(bytes.substr(i, 5), "solid");
-    bool binarySizeMatches = false;
-    if (bytes.size() >= 84)
-    {
-        std::uint32_t n = 0;
-        std::memcpy(&n, bytes.data() + 80, 4);
-        binarySizeMatches = 84ull + 50ull * n == bytes.size();
-    }
-    if (startsSolid)
-    {
-        // Binary files may also start with "solid"; a size that matches the count and
-        // non-text bytes after the header say binary.
-        bool text = true;
-        for (size_t k = 84; k < std::min<size_t>(bytes.size(), 600); ++k)
-        {
-            const unsigned char c = static_cast<unsigned char>(bytes[k]);
-            if (c < 9 || (c > 13 && c < 32) || c > 126) text = false;
-        }
-        if (!(binarySizeMatches && !text)) return parseStlAscii(bytes, src);
-    }
+    if (looksLikeAsciiStl(bytes.substr(0, 600), bytes.size())) return parseStlAscii(bytes, src);
     return parseStlBinary(bytes, src, binaryPatchName);
 }
 
@@ -1380,12 +1593,10 @@ std::string formatVtk(const TriSurface& s)
 
 // ------------------------------------------------------------------------ read / write
 
-TriSurface readSurface(const fs::path& file, const SurfaceReadOptions& options)
+namespace
 {
-    Timer timer;
-    const std::string src = file.string();
-    const SurfaceFormat format = surfaceFormatOf(file);
-    if (!fs::exists(file)) fatalIn(src, 0, "surface file does not exist");
+TriSurface parseSurfaceBytes(const fs::path& file, SurfaceFormat format, const std::string& src)
+{
     const std::string bytes = readFileBytes(file);
     if (bytes.empty()) fatalIn(src, 0, "empty file");
     TriSurface s;
@@ -1405,9 +1616,30 @@ TriSurface readSurface(const fs::path& file, const SurfaceReadOptions& options)
         break;
     }
     validateSurface(s, src);
-    const label nRead = s.nPoints();
-    label merged = 0;
-    if (options.mergePoints) merged = mergeCoincidentPoints(s, options.mergeTolerance);
+    return s;
+}
+} // namespace
+
+TriSurface readSurface(const fs::path& file, const SurfaceReadOptions& options)
+{
+    Timer timer;
+    const std::string src = file.string();
+    const SurfaceFormat format = surfaceFormatOf(file);
+    if (!fs::exists(file)) fatalIn(src, 0, "surface file does not exist");
+    TriSurface s;
+    label nRead = 0;
+    if (format == SurfaceFormat::stl && fs::is_regular_file(file) && !isGzipFile(file))
+    {
+        s = readStlFile(file, src, surfaceStem(file), nRead);
+        validateSurface(s, src);
+    }
+    else
+    {
+        s = parseSurfaceBytes(file, format, src);
+        nRead = s.nPoints();
+    }
+    label merged = nRead - s.nPoints();
+    if (options.mergePoints) merged += mergeCoincidentPoints(s, options.mergeTolerance);
     info() << "Read surface " << src << ": " << s.nTriangles() << " triangles, " << s.nPoints()
            << " points (" << nRead << " read, " << merged << " merged), " << s.nPatches()
            << " patches in " << timer.seconds() << " s\n";

@@ -185,10 +185,10 @@ bool crossingSegment(const Point* const* a, const Point* const* b, double tol, P
 }
 } // namespace
 
-SurfaceIntersections surfaceIntersections(const TriSurface& s)
+SurfaceIntersections surfaceIntersections(const TriSurface& s, const SurfaceSearch* search)
 {
     SurfaceIntersections out;
-    const std::vector<std::array<label, 2>> pairs = selfIntersectingPairs(s);
+    const std::vector<std::array<label, 2>> pairs = selfIntersectingPairs(s, search);
     out.nCrossingPairs = static_cast<label>(pairs.size());
     if (pairs.empty()) return out;
     const double scale = s.bounds().mag();

@@ -13,6 +13,7 @@
 
 #include "core/Types.hpp"
 #include "geometry/Vector.hpp"
+#include "surface/SurfaceSearch.hpp"
 #include "surface/TriSurface.hpp"
 
 namespace pm
@@ -38,5 +39,7 @@ struct SurfaceIntersections
 // every point of which lies on an earlier one (a part duplicated in place crosses a third
 // part twice along the same line) is dropped.
 // Deterministic: independent of the thread count.
-SurfaceIntersections surfaceIntersections(const TriSurface& s);
+// search (may be null): a SurfaceSearch of s to use instead of building one.
+SurfaceIntersections surfaceIntersections(const TriSurface& s,
+                                          const SurfaceSearch* search = nullptr);
 } // namespace pm

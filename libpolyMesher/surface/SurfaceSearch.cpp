@@ -351,6 +351,23 @@ void SurfaceSearch::trianglesInBox(const BoundBox& box, std::vector<label>& out)
     std::sort(out.begin() + start, out.end());
 }
 
+void SurfaceSearch::trianglesNearBox(const BoundBox& box, std::vector<label>& out) const
+{
+    visitBox(box,
+             [&](label i)
+             {
+                 const Corners& t = corners_[i];
+                 for (int d = 0; d < 3; ++d)
+                 {
+                     if (std::min({t.a[d], t.b[d], t.c[d]}) > box.max[d] ||
+                         std::max({t.a[d], t.b[d], t.c[d]}) < box.min[d])
+                         return false;
+                 }
+                 out.push_back(order_[i]);
+                 return false;
+             });
+}
+
 void SurfaceSearch::trianglesInBoxBruteForce(const BoundBox& box, std::vector<label>& out) const
 {
     if (box.empty()) return;

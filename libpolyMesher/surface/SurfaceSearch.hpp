@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "surface/TriSurface.hpp"
+#include "surface/TriangleGeometry.hpp"
 
 namespace pm
 {
@@ -47,6 +48,14 @@ public:
     bool intersectsBox(const BoundBox& box) const;
     // Every triangle intersecting the box (appended to out, sorted ascending).
     void trianglesInBox(const BoundBox& box, std::vector<label>& out) const;
+    // Every triangle whose bounding box overlaps the box (appended, in leaf order): the
+    // broad phase of a test that is exact anyway (the self-intersection test), without the
+    // separating-axis test and the sort of trianglesInBox.
+    void trianglesNearBox(const BoundBox& box, std::vector<label>& out) const;
+    // Is there a triangle within radius of p for which test(triangle) holds? The test runs
+    // before the distance, so a cheap one spares most exact distances (a cell's radius holds
+    // thousands of triangles of a finely tessellated surface).
+    template <class Test> bool anyWithinRadius(const Point& p, double radius, Test&& test) const;
     // Triangles within radius of p (appended, sorted ascending).
     void trianglesWithinRadius(const Point& p, double radius, std::vector<label>& out) const;
 
@@ -92,4 +101,33 @@ private:
     std::vector<label> order_;     // triangle indices in leaf order
     std::vector<Corners> corners_; // corners of order_[i]
 };
+
+template <class Test>
+bool SurfaceSearch::anyWithinRadius(const Point& p, double radius, Test&& test) const
+{
+    if (nodes_.empty() || !(radius >= 0.0)) return false;
+    const double r2 = radius * radius;
+    label stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0)
+    {
+        const label ni = stack[--top];
+        const Node& node = nodes_[ni];
+        if (tri::boxDistanceSqr(p, node.lo, node.hi) > r2) continue;
+        if (node.count > 0)
+        {
+            for (label i = node.first; i < node.first + node.count; ++i)
+            {
+                if (!test(order_[i])) continue;
+                const Corners& c = corners_[i];
+                if ((tri::nearestOnTriangle(p, c.a, c.b, c.c) - p).squaredNorm() <= r2) return true;
+            }
+            continue;
+        }
+        stack[top++] = node.first;
+        stack[top++] = ni + 1;
+    }
+    return false;
+}
 } // namespace pm

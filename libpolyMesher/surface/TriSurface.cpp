@@ -2,7 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <vector>
 
 namespace pm
 {
@@ -56,43 +56,70 @@ label mergeCoincidentPoints(TriSurface& s, double relTol)
     const double tol = std::max(relTol * bb.mag(), ROOTVSMALL);
     const double tolSqr = tol * tol;
 
-    // Hash grid with cells of the tolerance: a point's partners lie in the 27 cells
-    // around it. Points are visited in input order, so the result does not depend on
-    // hashing or threads.
-    auto cellOf = [&](const Point& p)
-    {
-        std::array<std::int64_t, 3> c;
-        for (int d = 0; d < 3; ++d)
-            c[d] = static_cast<std::int64_t>(std::floor((p[d] - bb.min[d]) / tol));
-        return c;
-    };
+    // Each point joins the lowest-numbered kept point within tol, else is kept itself: points
+    // in input order, so the result does not depend on hashing or threads. The kept points
+    // are found through a grid of cells four tolerances wide, hashed into a flat table with a
+    // list of its kept points per cell: a point's partners lie in the cells its tolerance box
+    // overlaps, one to eight of them (a multimap probed in 27 cells was half the time of
+    // reading a 5-million-triangle surface).
+    const double width = 4.0 * tol;
+    auto cellOf = [&](double x, int d)
+    { return static_cast<std::int64_t>(std::floor((x - bb.min[d]) / width)); };
     auto key = [](std::int64_t x, std::int64_t y, std::int64_t z)
     {
-        // Mix: cells can be far apart, so combine the three coordinates by hashing.
         std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull;
         h ^= static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2);
         h ^= static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
         return h;
     };
-
-    std::unordered_multimap<std::uint64_t, label> grid;
-    grid.reserve(static_cast<size_t>(n));
+    // Open addressing on the cells' keys; head: the last kept point put in the cell, next:
+    // the one before it in the same cell. Keys that collide share a list (the distance test
+    // sorts them out).
+    std::size_t capacity = 1u << 12, nCells = 0;
+    std::vector<std::uint64_t> slotKey(capacity);
+    std::vector<label> slotHead(capacity, noLabel);
+    auto slotOf = [&](std::uint64_t k)
+    {
+        std::size_t i = (k ^ (k >> 29)) & (capacity - 1);
+        while (slotHead[i] != noLabel && slotKey[i] != k) i = (i + 1) & (capacity - 1);
+        return i;
+    };
+    auto grow = [&]()
+    {
+        std::vector<std::uint64_t> oldKey(2 * capacity);
+        std::vector<label> oldHead(2 * capacity, noLabel);
+        oldKey.swap(slotKey);
+        oldHead.swap(slotHead);
+        capacity *= 2;
+        for (std::size_t j = 0; j < oldHead.size(); ++j)
+        {
+            if (oldHead[j] == noLabel) continue;
+            const std::size_t i = slotOf(oldKey[j]);
+            slotKey[i] = oldKey[j];
+            slotHead[i] = oldHead[j];
+        }
+    };
     std::vector<label> newIndex(n, noLabel);
     std::vector<Point> kept;
-    kept.reserve(n);
+    std::vector<label> next;
     for (label i = 0; i < n; ++i)
     {
         const Point& p = s.points[i];
-        const auto c = cellOf(p);
+        // A hair beyond tol, so rounding in the cell index cannot drop a partner.
+        std::int64_t lo[3], hi[3];
+        for (int d = 0; d < 3; ++d)
+        {
+            lo[d] = cellOf(p[d] - 1.01 * tol, d);
+            hi[d] = cellOf(p[d] + 1.01 * tol, d);
+        }
         label found = noLabel;
-        for (int dx = -1; dx <= 1; ++dx)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dz = -1; dz <= 1; ++dz)
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+            for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+                for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
                 {
-                    auto range = grid.equal_range(key(c[0] + dx, c[1] + dy, c[2] + dz));
-                    for (auto it = range.first; it != range.second; ++it)
+                    const std::size_t slot = slotOf(key(x, y, z));
+                    for (label k = slotHead[slot]; k != noLabel; k = next[k])
                     {
-                        const label k = it->second;
                         if ((kept[k] - p).squaredNorm() <= tolSqr &&
                             (found == noLabel || k < found))
                             found = k;
@@ -102,7 +129,17 @@ label mergeCoincidentPoints(TriSurface& s, double relTol)
         {
             found = static_cast<label>(kept.size());
             kept.push_back(p);
-            grid.emplace(key(c[0], c[1], c[2]), found);
+            const std::uint64_t k = key(cellOf(p[0], 0), cellOf(p[1], 1), cellOf(p[2], 2));
+            std::size_t slot = slotOf(k);
+            if (slotHead[slot] == noLabel && 2 * (nCells + 1) > capacity)
+            {
+                grow();
+                slot = slotOf(k);
+            }
+            nCells += slotHead[slot] == noLabel;
+            slotKey[slot] = k;
+            next.push_back(slotHead[slot]);
+            slotHead[slot] = found;
         }
         newIndex[i] = found;
     }

@@ -27,15 +27,14 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
         const Vector n = sign * unitNormal(h.triangle);
         const double bar = options.margin * size;
         if ((p - h.point).dot(n) <= bar) return false;
-        std::vector<label> near;
-        search.trianglesWithinRadius(p, std::sqrt(h.distanceSqr) + options.reach * size, near);
-        for (label ti : near)
-        {
-            const Vector m = sign * unitNormal(ti);
-            if (m.dot(n) >= cornerCos) continue;
-            if ((p - surface.points[surface.triangles[ti][0]]).dot(m) > bar) return true;
-        }
-        return false;
+        return search.anyWithinRadius(
+            p, std::sqrt(h.distanceSqr) + options.reach * size,
+            [&](label ti)
+            {
+                const Vector m = sign * unitNormal(ti);
+                return m.dot(n) < cornerCos &&
+                       (p - surface.points[surface.triangles[ti][0]]).dot(m) > bar;
+            });
     };
 }
 } // namespace pm

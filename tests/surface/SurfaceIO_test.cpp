@@ -2,6 +2,7 @@
 // malformed input stops with a message naming the file and the line or triangle.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include "SurfaceTestUtils.hpp"
@@ -281,4 +282,88 @@ TEST(SurfaceIO, malformedInputNamesFileAndLine)
     EXPECT_NE(msg.find("quad.stl:7"), std::string::npos) << msg;
     // Unknown extension.
     EXPECT_NE(readError("x.ply", "ply").find("unknown surface format"), std::string::npos);
+}
+
+namespace
+{
+// A closed, finely tessellated surface (a sphere of nLat x nLon quads split in two),
+// with coordinates that print with many digits: large enough that a file of it spans
+// several of the reader's blocks.
+TriSurface fineSphere(int nLat, int nLon)
+{
+    TriSurface s;
+    s.patches.push_back({"ball", "wall"});
+    auto point = [&](int i, int j)
+    {
+        const double th = 3.141592653589793 * i / nLat, ph = 2 * 3.141592653589793 * j / nLon;
+        return Point(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+    };
+    for (int i = 0; i < nLat; ++i)
+        for (int j = 0; j < nLon; ++j)
+        {
+            const label a = s.nPoints();
+            s.points.push_back(point(i, j));
+            s.points.push_back(point(i + 1, j));
+            s.points.push_back(point(i + 1, j + 1));
+            s.points.push_back(point(i, j + 1));
+            s.triangles.push_back({a, a + 1, a + 2});
+            s.triangles.push_back({a, a + 2, a + 3});
+            s.trianglePatch.push_back(0);
+            s.trianglePatch.push_back(0);
+        }
+    return s;
+}
+
+// What readSurface did before it streamed files: the whole file parsed in memory, then
+// the tolerance merge.
+TriSurface readInMemory(const fs::path& file)
+{
+    TriSurface s = parseStl(readFileBytes(file), file.string(), surfaceStem(file));
+    mergeCoincidentPoints(s, SurfaceReadOptions{}.mergeTolerance);
+    return s;
+}
+} // namespace
+
+// readSurface reads a plain STL file a block at a time and joins repeated points as it
+// reads: the same surface (points in the same order) as parsing it whole and merging, for
+// ascii files of several blocks and binary files of several record blocks.
+TEST(SurfaceIO, streamedStlFilesReadAsParsedWhole)
+{
+    // 67600 triangles: over one block of binary records (65536), 16 MB of ascii.
+    const TriSurface ball = fineSphere(130, 260);
+    for (const char* name : {"ball.stl", "ball.stlb"})
+    {
+        const fs::path f = tmpDir() / name;
+        writeSurface(f, ball);
+        const TriSurface streamed = readSurface(f);
+        const TriSurface whole = readInMemory(f);
+        expectSameSurface(streamed, whole);
+        EXPECT_EQ(streamed.points, whole.points) << name;
+        EXPECT_EQ(streamed.triangles, whole.triangles) << name;
+        // Each ring of the sphere's points once and the two poles (the repeats are equal
+        // bits, the seam at 2 pi is joined by the tolerance).
+        EXPECT_EQ(streamed.nPoints(), 129 * 260 + 2) << name;
+    }
+    const fs::path big = tmpDir() / "ball.stl";
+    EXPECT_GT(fs::file_size(big), std::uintmax_t(3) << 22); // more than three blocks
+}
+
+// The merge joins each point to the lowest-numbered kept point within the tolerance, and a
+// point within the tolerance of a joined point only is kept (no chains).
+TEST(SurfaceIO, mergeJoinsTheFirstKeptPointWithinTolerance)
+{
+    TriSurface s;
+    s.patches.push_back({"p", "patch"});
+    const double tol = 1e-9 * std::sqrt(3.0) * 100.0; // 1e-9 of the box diagonal below
+    s.points = {Point(0, 0, 0),           Point(0.8 * tol, 0, 0), Point(1.6 * tol, 0, 0),
+                Point(0.8 * tol, 0, 0.3 * tol), Point(100, 100, 100), Point(0, 0.9 * tol, 0)};
+    s.triangles = {{0, 1, 2}, {3, 4, 5}};
+    s.trianglePatch = {0, 0};
+    EXPECT_EQ(mergeCoincidentPoints(s, 1e-9), 3);
+    // Kept: 0, the one 1.6 tol away (only 0.8 tol from the joined second point), the far one.
+    ASSERT_EQ(s.nPoints(), 3);
+    EXPECT_EQ(s.points[1], Point(1.6 * tol, 0, 0));
+    // (0.8 tol, 0, 0.3 tol) is within tol of both kept points 0 and 1: it joins 0, the first.
+    EXPECT_EQ(s.triangles[0], (std::array<label, 3>{0, 0, 1}));
+    EXPECT_EQ(s.triangles[1], (std::array<label, 3>{0, 2, 0}));
 }
