@@ -385,30 +385,15 @@ void SurfaceSearch::trianglesInBoxBruteForce(const BoundBox& box, std::vector<la
 void SurfaceSearch::trianglesWithinRadius(const Point& p, double radius,
                                           std::vector<label>& out) const
 {
-    if (nodes_.empty() || !(radius >= 0.0)) return;
-    const double r2 = radius * radius;
     const size_t start = out.size();
-    label stack[stackSize];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0)
-    {
-        const label ni = stack[--top];
-        const Node& node = nodes_[ni];
-        if (tri::boxDistanceSqr(p, node.lo, node.hi) > r2) continue;
-        if (node.count > 0)
-        {
-            for (label i = node.first; i < node.first + node.count; ++i)
-            {
-                const Corners& c = corners_[i];
-                if ((tri::nearestOnTriangle(p, c.a, c.b, c.c) - p).squaredNorm() <= r2)
-                    out.push_back(order_[i]);
-            }
-            continue;
-        }
-        stack[top++] = node.first;
-        stack[top++] = ni + 1;
-    }
+    visitRadius(p, radius,
+                [&](label i, double r2)
+                {
+                    const Corners& c = corners_[i];
+                    if ((tri::nearestOnTriangle(p, c.a, c.b, c.c) - p).squaredNorm() <= r2)
+                        out.push_back(order_[i]);
+                    return false;
+                });
     std::sort(out.begin() + start, out.end());
 }
 

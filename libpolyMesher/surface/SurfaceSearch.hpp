@@ -92,6 +92,9 @@ private:
         Point a, b, c;
     };
     template <class Visit> void visitBox(const BoundBox& box, Visit&& visit) const;
+    // visit(i, radius squared) for the triangles at positions i of the leaves within radius of
+    // p; true from visit stops the walk (and is returned).
+    template <class Visit> bool visitRadius(const Point& p, double radius, Visit&& visit) const;
     NearestHit nearestImpl(const Point& p, double maxDistanceSqr, label patch) const;
     label build(label first, label last, std::vector<Point>& centres, std::vector<BoundBox>& boxes,
                 int depth);
@@ -102,8 +105,8 @@ private:
     std::vector<Corners> corners_; // corners of order_[i]
 };
 
-template <class Test>
-bool SurfaceSearch::anyWithinRadius(const Point& p, double radius, Test&& test) const
+template <class Visit>
+bool SurfaceSearch::visitRadius(const Point& p, double radius, Visit&& visit) const
 {
     if (nodes_.empty() || !(radius >= 0.0)) return false;
     const double r2 = radius * radius;
@@ -118,16 +121,25 @@ bool SurfaceSearch::anyWithinRadius(const Point& p, double radius, Test&& test) 
         if (node.count > 0)
         {
             for (label i = node.first; i < node.first + node.count; ++i)
-            {
-                if (!test(order_[i])) continue;
-                const Corners& c = corners_[i];
-                if ((tri::nearestOnTriangle(p, c.a, c.b, c.c) - p).squaredNorm() <= r2) return true;
-            }
+                if (visit(i, r2)) return true;
             continue;
         }
         stack[top++] = node.first;
         stack[top++] = ni + 1;
     }
     return false;
+}
+
+template <class Test>
+bool SurfaceSearch::anyWithinRadius(const Point& p, double radius, Test&& test) const
+{
+    return visitRadius(p, radius,
+                       [&](label i, double r2)
+                       {
+                           if (!test(order_[i])) return false;
+                           const Corners& c = corners_[i];
+                           return (tri::nearestOnTriangle(p, c.a, c.b, c.c) - p).squaredNorm() <=
+                                  r2;
+                       });
 }
 } // namespace pm

@@ -295,6 +295,23 @@ INSTANTIATE_TEST_SUITE_P(PolyMesherWorkflow, SharedCase,
 // the layer (session 13: elbow 5.63 -> 4.36, socket 5.93 -> 4.38, sBend 5.34 -> 3.72, coverage
 // and maxima the same). The averages' bounds sit a little above what is reached, so losing
 // most of a gain fails; the coverage bounds catch a real loss of layers, not a face or two.
+// A shared case meshed by polyMesher as its meshDict asks (in a scratch copy), and the
+// result judged by OpenFOAM's checkMesh when polyMesher succeeded.
+struct MeshedSharedCase
+{
+    CommandResult mesher;
+    CheckMeshFigures judged;
+};
+
+MeshedSharedCase meshSharedCase(const fs::path& from, const std::string& name)
+{
+    const fs::path c = scratchCase(from, name);
+    MeshedSharedCase m;
+    m.mesher = run((binDir / "polyMesher").string() + " -case " + c.string());
+    if (m.mesher.status == 0) m.judged = openFoamCheckMesh(c);
+    return m;
+}
+
 struct LayeredBound
 {
     const char* name;
@@ -317,14 +334,14 @@ TEST_P(LayeredSharedCase, AverageNonOrthogonalityAndCoverage)
     const fs::path from = sharedDir / "cases" / b.name;
     if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
     if (!haveOpenFoam()) GTEST_SKIP() << "no OpenFOAM checkMesh";
-    const fs::path c = scratchCase(from, b.name);
-    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    const MeshedSharedCase m = meshSharedCase(from, b.name);
+    const CommandResult& r = m.mesher;
     ASSERT_EQ(r.status, 0) << r.output;
     const double layered = figure(r.output, "layers on ([0-9]+) boundary faces");
     const double dropped = figure(r.output, "; ([0-9]+) faces left without layers");
     ASSERT_GT(layered, 0) << r.output;
     const double coverage = layered / (layered + dropped);
-    const CheckMeshFigures judged = openFoamCheckMesh(c);
+    const CheckMeshFigures& judged = m.judged;
     EXPECT_NE(judged.check.output.find("Mesh OK."), std::string::npos) << judged.check.output;
     const double maxNonOrth = judged.maxNonOrth;
     const double avgNonOrth = judged.avgNonOrth;
@@ -369,11 +386,11 @@ TEST_P(UnlayeredSharedCase, AverageNonOrthogonality)
     const fs::path from = sharedDir / "cases" / b.name;
     if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
     if (!haveOpenFoam()) GTEST_SKIP() << "no OpenFOAM checkMesh";
-    const fs::path c = scratchCase(from, b.name);
-    const CommandResult r = run((binDir / "polyMesher").string() + " -case " + c.string());
+    const MeshedSharedCase m = meshSharedCase(from, b.name);
+    const CommandResult& r = m.mesher;
     ASSERT_EQ(r.status, 0) << r.output;
     ASSERT_EQ(r.output.find("layers on"), std::string::npos) << "the case asks for layers";
-    const CheckMeshFigures judged = openFoamCheckMesh(c);
+    const CheckMeshFigures& judged = m.judged;
     EXPECT_NE(judged.check.output.find("Mesh OK."), std::string::npos) << judged.check.output;
     std::cout << "    " << b.name << ": non-orthogonality " << judged.maxNonOrth << " / "
               << judged.avgNonOrth << ", skewness " << judged.maxSkew << std::endl;
