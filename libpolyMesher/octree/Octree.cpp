@@ -971,6 +971,136 @@ label Octree::classify(bool verbose)
         return pairs;
     };
 
+    // Which side of the surface a free leaf lies on, from the wall leaves across its faces:
+    // each votes -1 (the side the normals point away from: the domain) or +1 by the triangle
+    // nearest the leaf centre; 0 next to no wall.
+    auto surfaceSide = [&](std::size_t a, double minCos)
+    {
+        double half;
+        const Point p = leafCentre(label(a), half);
+        int v = 0;
+        for (int f = 0; f < 6; ++f)
+        {
+            const label w = faceNb[6 * a + f];
+            if (w == noLabel || !(state_[w] & wallBit)) continue;
+            double best = GREAT, bestCos = 0.0;
+            for (std::int64_t x = itemStart_[w]; x < itemStart_[w + 1]; ++x)
+            {
+                const std::uint32_t t = items_[x] & primMask;
+                if (!(items_[x] & exactBit) || label(t) >= nWallPrims_) continue;
+                const auto& tr = surface_.triangles[t];
+                const Point q = tri::nearestOnTriangle(
+                    p, surface_.points[tr[0]], surface_.points[tr[1]], surface_.points[tr[2]]);
+                const double d = (p - q).norm();
+                Vector nn = surface_.areaNormal(label(t));
+                const double m = nn.norm();
+                if (m <= 0.0 || d <= 0.0) continue;
+                const double cosA = (p - q).dot(nn) / (m * d);
+                if (d < best * (1.0 - 1e-9) ||
+                    (d <= best * (1.0 + 1e-9) && std::abs(cosA) > std::abs(bestCos)))
+                {
+                    best = std::min(best, d);
+                    bestCos = cosA;
+                }
+            }
+            if (bestCos < -minCos) --v;
+            if (bestCos > minCos) ++v;
+        }
+        return v;
+    };
+
+    // Where the surface leaks, for the messages when a region that should be closed reaches
+    // the root box: in the leaking regions, each free leaf takes the side of the nearest leaf
+    // next to the surface (a breadth-first front from both sides at once); the fronts meet
+    // in the holes and gaps the leaves pass through (and at the rims of open sheets). The
+    // largest clusters of such meetings are named, with their size.
+    auto describeLeaks = [&](const std::vector<char>& leaking)
+    {
+        std::vector<signed char> side(n, 0);
+        std::vector<char> in(n, 0);
+        parallelFor(n,
+                    [&](std::size_t a)
+                    {
+                        if (comp[a] == noLabel || !leaking[comp[a]]) return;
+                        in[a] = 1;
+                        const int v = surfaceSide(a, 0.5);
+                        side[a] = static_cast<signed char>(v < 0 ? -1 : (v > 0 ? 1 : 0));
+                    });
+        // Face adjacency both ways (faceNb holds it from the finer side only).
+        std::vector<std::pair<label, label>> links;
+        for (std::size_t a = 0; a < n; ++a)
+        {
+            if (!in[a]) continue;
+            for (int f = 0; f < 6; ++f)
+            {
+                const label b = faceNb[6 * a + f];
+                // From the coarser side the look-up lands anywhere in the finer cells.
+                if (b == noLabel || !in[b] || coords_[b].level > coords_[a].level) continue;
+                links.emplace_back(label(a), b);
+                links.emplace_back(b, label(a));
+            }
+        }
+        std::sort(links.begin(), links.end());
+        links.erase(std::unique(links.begin(), links.end()), links.end());
+        std::vector<std::size_t> start(n + 1, 0);
+        for (const auto& l : links) ++start[std::size_t(l.first) + 1];
+        for (std::size_t a = 0; a < n; ++a) start[a + 1] += start[a];
+        std::vector<label> front, next;
+        for (std::size_t a = 0; a < n; ++a)
+            if (side[a] != 0) front.push_back(label(a));
+        while (!front.empty())
+        {
+            next.clear();
+            for (label a : front)
+                for (std::size_t x = start[a]; x < start[a + 1]; ++x)
+                {
+                    const label b = links[x].second;
+                    if (side[b] == 0) side[b] = side[a], next.push_back(b);
+                }
+            front.swap(next);
+        }
+        UnionFind meet(static_cast<label>(n));
+        std::vector<char> atMeeting(n, 0);
+        for (const auto& [a, b] : links)
+            if (side[a] * side[b] < 0) atMeeting[a] = atMeeting[b] = 1, meet.unite(a, b);
+        for (const auto& [a, b] : links)
+            if (atMeeting[a] && atMeeting[b]) meet.unite(a, b);
+        struct Cluster
+        {
+            label root = noLabel, nLeaves = 0;
+            Point sum = Point::Zero();
+            BoundBox box;
+        };
+        std::map<label, Cluster> clusters;
+        for (std::size_t a = 0; a < n; ++a)
+        {
+            if (!atMeeting[a]) continue;
+            Cluster& c = clusters[meet.find(label(a))];
+            double half;
+            const Point centre = leafCentre(label(a), half);
+            if (c.nLeaves == 0) c.root = meet.find(label(a)), c.box = BoundBox(centre, centre);
+            ++c.nLeaves;
+            c.sum += centre;
+            c.box.add(centre - Point::Constant(half));
+            c.box.add(centre + Point::Constant(half));
+        }
+        std::vector<Cluster> byCount;
+        for (const auto& [root, c] : clusters) byCount.push_back(c);
+        std::stable_sort(byCount.begin(), byCount.end(),
+                         [](const Cluster& x, const Cluster& y) { return x.nLeaves > y.nLeaves; });
+        std::ostringstream os;
+        for (std::size_t i = 0; i < byCount.size() && i < 3; ++i)
+        {
+            const Cluster& c = byCount[i];
+            os << (i == 0 ? "; it leaks at about (" : ", at (")
+               << (c.sum / double(c.nLeaves)).transpose() << ") (" << c.nLeaves
+               << " leaves in the box (" << c.box.min.transpose() << ") (" << c.box.max.transpose()
+               << "))";
+        }
+        if (byCount.size() > 3) os << " and " << byCount.size() - 3 << " more places";
+        return os.str();
+    };
+
     std::vector<char> selected(nComp, 0);
     if (settings_.locationInMesh)
     {
@@ -995,8 +1125,13 @@ label Octree::classify(bool verbose)
         }
         selected[comp[leaf]] = 1;
         if (compOnBoundary[comp[leaf]] && verbose)
+        {
+            std::vector<char> leaking(nComp, 0);
+            leaking[comp[leaf]] = 1;
             warning("the region of locationInMesh reaches the octree root box: the surface is "
-                    "not closed around it at the local cell size");
+                    "not closed around it at the local cell size" +
+                    describeLeaks(leaking));
+        }
     }
     else
     {
@@ -1007,9 +1142,9 @@ label Octree::classify(bool verbose)
         if (nCandidates == 0)
         {
             fatal("octree: every region connects to the octree root box: the surface " +
-                  settings_.surfaceFile.string() +
-                  " is not closed at the local cell size (refine near the gaps or give "
-                  "locationInMesh)");
+                  settings_.surfaceFile.string() + " is not closed at the local cell size" +
+                  describeLeaks(compOnBoundary) +
+                  " (close the surface there, refine near the gaps or give locationInMesh)");
         }
         if (nCandidates == 1)
         {
@@ -1020,44 +1155,15 @@ label Octree::classify(bool verbose)
             // Each leaf face on the surface votes by its area: the far field's coarse leaves
             // would otherwise be outvoted by a refined body's many small ones.
             std::vector<float> vote(n, 0.0f);
-            parallelFor(
-                n,
-                [&](std::size_t a)
-                {
-                    if (comp[a] == noLabel || compOnBoundary[comp[a]]) return;
-                    double half;
-                    const Point p = leafCentre(label(a), half);
-                    int v = 0;
-                    for (int f = 0; f < 6; ++f)
-                    {
-                        const label w = faceNb[6 * a + f];
-                        if (w == noLabel || !(state_[w] & wallBit)) continue;
-                        double best = GREAT, bestCos = 0.0;
-                        for (std::int64_t x = itemStart_[w]; x < itemStart_[w + 1]; ++x)
+            parallelFor(n,
+                        [&](std::size_t a)
                         {
-                            const std::uint32_t t = items_[x] & primMask;
-                            if (!(items_[x] & exactBit) || label(t) >= nWallPrims_) continue;
-                            const auto& tr = surface_.triangles[t];
-                            const Point q = tri::nearestOnTriangle(p, surface_.points[tr[0]],
-                                                                   surface_.points[tr[1]],
-                                                                   surface_.points[tr[2]]);
-                            const double d = (p - q).norm();
-                            Vector nn = surface_.areaNormal(label(t));
-                            const double m = nn.norm();
-                            if (m <= 0.0 || d <= 0.0) continue;
-                            const double cosA = (p - q).dot(nn) / (m * d);
-                            if (d < best * (1.0 - 1e-9) ||
-                                (d <= best * (1.0 + 1e-9) && std::abs(cosA) > std::abs(bestCos)))
-                            {
-                                best = std::min(best, d);
-                                bestCos = cosA;
-                            }
-                        }
-                        if (bestCos < 0.0) --v;
-                        if (bestCos > 0.0) ++v;
-                    }
-                    vote[a] = float(std::clamp(v, -6, 6) * 4.0 * half * half);
-                });
+                            if (comp[a] == noLabel || compOnBoundary[comp[a]]) return;
+                            double half;
+                            leafCentre(label(a), half);
+                            const int v = surfaceSide(a, 0.0);
+                            vote[a] = float(std::clamp(v, -6, 6) * 4.0 * half * half);
+                        });
             std::vector<double> compVote(nComp, 0.0);
             for (std::size_t a = 0; a < n; ++a)
                 if (comp[a] != noLabel) compVote[comp[a]] += vote[a];

@@ -41,6 +41,18 @@ struct Quiet
     ~Quiet() { setInfoQuiet(false); }
 };
 
+// The n-th place (0: the first) a leak message names: "leaks at about (x y z)" then
+// ", at (x y z)"; NaN if there is none.
+Point leakPlace(const std::string& text, int n)
+{
+    static const std::regex place(
+        R"((?:leaks at about|, at) \(\s*([-0-9.eE+]+)\s+([-0-9.eE+]+)\s+([-0-9.eE+]+)\))");
+    auto it = std::sregex_iterator(text.begin(), text.end(), place);
+    for (int i = 0; i < n && it != std::sregex_iterator(); ++i) ++it;
+    if (it == std::sregex_iterator()) return Point::Constant(std::nan(""));
+    return Point(std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3]));
+}
+
 // Every kept leaf; brute force over pairs: leaves sharing at least a vertex (closed
 // boxes touching) differ by at most one level.
 int worstLevelJump(const OctreeLeaves& l)
@@ -267,7 +279,71 @@ TEST(Octree, LargeHoleLeaksAndIsReported)
         open.trianglePatch.push_back(box.trianglePatch[f]);
     }
     Octree t(open, basicSettings(0.1));
-    EXPECT_THROW(t.build(), FatalError);
+    try
+    {
+        t.build();
+        ADD_FAILURE() << "an open box was meshed";
+    }
+    catch (const FatalError& e)
+    {
+        // The missing side is the leak: the message names a place on it.
+        const Point at = leakPlace(e.what(), 0);
+        EXPECT_NEAR(at.x(), 1.0, 0.1) << e.what();
+        for (int d : {1, 2})
+        {
+            EXPECT_GT(at[d], 0.0) << e.what();
+            EXPECT_LT(at[d], 1.0) << e.what();
+        }
+    }
+}
+
+// Two holes in the top of a closed box, 0.3 and 0.2 wide, with leaves of 0.1: the refusal
+// names both, the larger first; with locationInMesh the same places are in the warning.
+TEST(Octree, HolesAreNamedLargestFirst)
+{
+    Quiet q;
+    const TriSurface box = makeBox(Point(0, 0, 0), Point(1, 1, 1), 10, "walls");
+    auto inSquare = [](const Point& c, double x0, double y0, double w)
+    { return c.z() > 0.999 && c.x() > x0 && c.x() < x0 + w && c.y() > y0 && c.y() < y0 + w; };
+    TriSurface holed;
+    holed.points = box.points;
+    holed.patches = box.patches;
+    for (label f = 0; f < box.nTriangles(); ++f)
+    {
+        const auto& tr = box.triangles[f];
+        const Point c = (box.points[tr[0]] + box.points[tr[1]] + box.points[tr[2]]) / 3.0;
+        if (inSquare(c, 0.1, 0.1, 0.3) || inSquare(c, 0.6, 0.6, 0.2)) continue;
+        holed.triangles.push_back(tr);
+        holed.trianglePatch.push_back(box.trianglePatch[f]);
+    }
+    auto expectPlaces = [](const std::string& text)
+    {
+        const Point large = leakPlace(text, 0), small = leakPlace(text, 1);
+        EXPECT_LT((large - Point(0.25, 0.25, 1.0)).norm(), 0.1) << text;
+        EXPECT_LT((small - Point(0.7, 0.7, 1.0)).norm(), 0.1) << text;
+    };
+    {
+        Octree t(holed, basicSettings(0.1));
+        try
+        {
+            t.build();
+            ADD_FAILURE() << "a box with holes was meshed";
+        }
+        catch (const FatalError& e)
+        {
+            expectPlaces(e.what());
+        }
+    }
+    OctreeSettings s = basicSettings(0.1);
+    s.locationInMesh = Point(0.55, 0.45, 0.45);
+    testing::internal::CaptureStderr();
+    Octree t(holed, s);
+    t.build();
+    const std::string warned = testing::internal::GetCapturedStderr();
+    EXPECT_NE(warned.find("the region of locationInMesh reaches the octree root box"),
+              std::string::npos)
+        << warned;
+    expectPlaces(warned);
 }
 
 TEST(Octree, ExternalFlowKeepsTheRegionBetweenBodyAndFarField)
