@@ -57,6 +57,23 @@ void logStep(const char* step, const PolyMesh& mesh, const MeshAddressing& addr,
 }
 } // namespace
 
+// Fidelity: distance to the surface over the local size (mean boundary edge length).
+void logFidelity(const ProjectionResult& d, const PolyMesh& mesh,
+                 const std::function<std::string(const std::string&)>& names)
+{
+    info() << "    fidelity: " << d.nBoundaryPoints
+           << " boundary points, distance to the surface / local size: max "
+           << d.maxRelativeDistance << ", 99th percentile " << d.p99RelativeDistance << "; "
+           << d.nAboveTolerance << " points above " << fidelityTolerance;
+    if (d.nAboveTolerance > 0)
+    {
+        const Point& far = mesh.points[d.farthestPoint];
+        info() << ", the farthest " << names("point " + std::to_string(d.farthestPoint)) << " at ("
+               << far.x() << ' ' << far.y() << ' ' << far.z() << ')';
+    }
+    info() << '\n';
+}
+
 namespace
 {
 // Every step but the patches, on mesh (the whole mesh or a band of it): faces from
@@ -210,24 +227,13 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
         logStep("quality guard", mesh, addr, geom, t, statsCache);
     }
 
-    res.distance = measureBoundaryDistance(mesh, addr, surface);
+    // With the polish to come, measured after it instead.
+    if (!options.polish) res.distance = measureBoundaryDistance(mesh, addr, surface);
     res.stats = statsCache.get(mesh, addr, geom);
     // The boundary points the fitting holds (captured features), for the polish after it.
     for (label p : addr.boundaryPoints)
         if (fixed[p]) res.heldPoints.push_back(p);
-    // Fidelity: distance to the surface over the local size (mean boundary edge length).
-    info() << "    fidelity: " << res.distance.nBoundaryPoints
-           << " boundary points, distance to the surface / local size: max "
-           << res.distance.maxRelativeDistance << ", 99th percentile "
-           << res.distance.p99RelativeDistance << "; " << res.distance.nAboveTolerance
-           << " points above " << fidelityTolerance;
-    if (res.distance.nAboveTolerance > 0)
-    {
-        const Point& far = mesh.points[res.distance.farthestPoint];
-        info() << ", the farthest " << names("point " + std::to_string(res.distance.farthestPoint))
-               << " at (" << far.x() << ' ' << far.y() << ' ' << far.z() << ')';
-    }
-    info() << '\n';
+    if (!options.polish) logFidelity(res.distance, mesh, names);
 }
 } // namespace
 
@@ -341,6 +347,10 @@ void polishFitted(PolyMesh& mesh, const NearestSurface& surface,
            << ", average " << std::fixed << std::setprecision(2) << degrees(r.sumBefore) << " -> "
            << degrees(r.sumAfter) << " degrees; " << r.seconds << " s\n"
            << std::defaultfloat << std::setprecision(6);
+    // The slid points moved after the fitting measured its fidelity: measured again, on the
+    // whole mesh's boundary.
+    res.distance = measureBoundaryDistance(mesh, surface);
+    logFidelity(res.distance, mesh, [](const std::string& line) { return line; });
 }
 } // namespace
 

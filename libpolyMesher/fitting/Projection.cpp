@@ -55,17 +55,18 @@ std::vector<double> boundaryPointSize(const PolyMesh& mesh, const MeshAddressing
     return size;
 }
 
-ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const MeshAddressing& addr,
-                                         const NearestSurface& surface)
+namespace
 {
-    const std::vector<double> size = boundaryPointSize(mesh, addr);
-    const label nB = static_cast<label>(addr.boundaryPoints.size());
+// The fidelity figures of boundary points (ascending) with their local sizes.
+ProjectionResult distanceFigures(const PolyMesh& mesh, const NearestSurface& surface,
+                                 const std::vector<label>& points, const std::vector<double>& size)
+{
+    const label nB = static_cast<label>(points.size());
     std::vector<double> dist(nB);
     tbb::parallel_for(label(0), nB,
                       [&](label i)
                       {
-                          const NearestHit hit =
-                              surface.nearest(mesh.points[addr.boundaryPoints[i]]);
+                          const NearestHit hit = surface.nearest(mesh.points[points[i]]);
                           dist[i] = hit.hit() ? std::sqrt(hit.distanceSqr) : GREAT;
                       });
     ProjectionResult r;
@@ -73,8 +74,8 @@ ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const MeshAddress
     std::vector<double> relative(nB);
     for (label i = 0; i < nB; ++i)
     {
-        const label p = addr.boundaryPoints[i];
-        const double rel = dist[i] / std::max(size[p], VSMALL);
+        const label p = points[i];
+        const double rel = dist[i] / std::max(size[i], VSMALL);
         relative[i] = rel;
         r.maxDistance = std::max(r.maxDistance, dist[i]);
         if (rel > r.maxRelativeDistance || r.farthestPoint < 0)
@@ -98,6 +99,49 @@ ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const MeshAddress
         r.p99RelativeDistance = relative[k];
     }
     return r;
+}
+} // namespace
+
+ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const MeshAddressing& addr,
+                                         const NearestSurface& surface)
+{
+    const std::vector<double> size = boundaryPointSize(mesh, addr);
+    std::vector<double> sizeOf(addr.boundaryPoints.size());
+    for (std::size_t i = 0; i < sizeOf.size(); ++i) sizeOf[i] = size[addr.boundaryPoints[i]];
+    return distanceFigures(mesh, surface, addr.boundaryPoints, sizeOf);
+}
+
+ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const NearestSurface& surface)
+{
+    // Boundary points numbered in point order; each face edge adds its length at both ends.
+    std::vector<label> slot(mesh.nPoints(), -1);
+    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
+        for (label v : mesh.face(f)) slot[v] = 0;
+    std::vector<label> points;
+    for (label v = 0; v < mesh.nPoints(); ++v)
+        if (slot[v] == 0)
+        {
+            slot[v] = static_cast<label>(points.size());
+            points.push_back(v);
+        }
+    std::vector<double> size(points.size(), 0.0);
+    std::vector<label> nEdges(points.size(), 0);
+    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
+    {
+        const auto fv = mesh.face(f);
+        for (std::size_t j = 0; j < fv.size(); ++j)
+        {
+            const label a = fv[j], b = fv[(j + 1) % fv.size()];
+            const double l = (mesh.points[b] - mesh.points[a]).norm();
+            size[slot[a]] += l;
+            size[slot[b]] += l;
+            nEdges[slot[a]] += 1;
+            nEdges[slot[b]] += 1;
+        }
+    }
+    std::vector<label>().swap(slot);
+    for (std::size_t i = 0; i < size.size(); ++i) size[i] /= std::max<label>(1, nEdges[i]);
+    return distanceFigures(mesh, surface, points, size);
 }
 
 ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,

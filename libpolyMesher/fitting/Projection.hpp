@@ -91,4 +91,8 @@ std::vector<double> boundaryPointSize(const PolyMesh& mesh, const MeshAddressing
 // local size.
 ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const MeshAddressing& addr,
                                          const NearestSurface& surface);
+// The same from the mesh's boundary faces alone (no addressing: each boundary edge is in two
+// boundary faces, so the mean edge length per point is the same), for the final mesh after
+// the fitting's last moves.
+ProjectionResult measureBoundaryDistance(const PolyMesh& mesh, const NearestSurface& surface);
 } // namespace pm
