@@ -52,6 +52,16 @@ struct RefinementGeometry
 };
 RefinementGeometry loadRefinementGeometry(const OctreeSettings& settings);
 
+// The finest cell any refinement source of the settings asks for (maxCellSize, the
+// boundary, patch, object and file sizes, automatic refinement's floor), not below
+// minCellSize.
+double finestCellSize(const OctreeSettings& settings);
+
+// The surface every meshing stage works on: settings.surfaceFile read, and the hairline
+// cracks between its faces (open-edge points under a tenth of the finest cell apart)
+// welded (surface/SeamWelding), saying so in the log.
+TriSurface readMeshSurface(const OctreeSettings& settings);
+
 // Level at which leaves are no larger than cellSize (cfMesh: the first n with
 // maxCellSize / 2^n <= cellSize), counted from the root.
 int levelForCellSize(double cellSize, double maxCellSize, int globalLevel);

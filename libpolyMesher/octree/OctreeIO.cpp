@@ -1,10 +1,14 @@
 // File side of the octree: the .eMesh reader for edgeMeshRefinement, loading the
 // refinement geometry named in the settings, and the VTK view of the leaves.
+#include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <sstream>
 
 #include "core/Error.hpp"
+#include "core/Log.hpp"
 #include "octree/Octree.hpp"
+#include "surface/SeamWelding.hpp"
 #include "surface/SurfaceIO.hpp"
 
 namespace pm
@@ -164,6 +168,42 @@ EdgeMesh readEdgeMesh(const std::filesystem::path& file)
         });
     if (!s.atEnd()) fatalIn(s.file, s.line, "unexpected text after the edge list");
     return em;
+}
+
+double finestCellSize(const OctreeSettings& settings)
+{
+    double finest = settings.maxCellSize;
+    auto take = [&](const SizeRequest& r)
+    {
+        if (r.additionalLevels >= 0)
+            finest = std::min(finest, settings.maxCellSize / std::ldexp(1.0, r.additionalLevels));
+        else if (r.cellSize > 0.0)
+            finest = std::min(finest, r.cellSize);
+    };
+    if (settings.boundaryCellSize) finest = std::min(finest, *settings.boundaryCellSize);
+    for (const auto& r : settings.localRefinement) take(r.size);
+    for (const auto& r : settings.objects) take(r.size);
+    for (const auto& r : settings.surfaceRefinement) take(r.size);
+    for (const auto& r : settings.edgeRefinement) take(r.size);
+    if ((settings.automatic.curvature || settings.automatic.proximity) &&
+        settings.automatic.minCellSize > 0.0)
+        finest = std::min(finest, settings.automatic.minCellSize);
+    if (settings.minCellSize) finest = std::max(finest, *settings.minCellSize);
+    return finest;
+}
+
+TriSurface readMeshSurface(const OctreeSettings& settings)
+{
+    TriSurface s = readSurface(settings.surfaceFile);
+    SeamWeldOptions o;
+    o.maxGap = 0.1 * finestCellSize(settings);
+    const SeamWeldResult w = weldOpenSeams(s, o);
+    if (w.nWelded > 0)
+        info() << "    welded " << w.nWelded << " points along open seams (cracks up to "
+               << w.widestGap << " wide; a tenth of the finest cell, " << o.maxGap
+               << ", is the most closed): open edges " << w.nOpenEdgesBefore << " -> "
+               << w.nOpenEdgesAfter << "\n";
+    return s;
 }
 
 RefinementGeometry loadRefinementGeometry(const OctreeSettings& settings)

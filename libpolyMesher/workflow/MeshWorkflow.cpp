@@ -144,7 +144,7 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
 
     Timer timer;
     stageHeader("Surface");
-    const TriSurface surface = readSurface(settings.surfaceFile);
+    const TriSurface surface = readMeshSurface(settings);
     const SurfaceSearch search(surface);
     info() << "    " << surface.nTriangles() << " triangles, " << surface.nPoints() << " points, "
            << surface.patches.size() << " patches\n";

@@ -19,6 +19,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -354,4 +355,100 @@ TEST(FeatureCaptureWorkflow, BoxWithHolesEveryEdgeIsFollowedByMeshEdges)
     EXPECT_EQ(cc.uncoveredConvex, 0);
     EXPECT_NE(m.log.find("20 nodes and 24 curves found on the mesh"), std::string::npos) << m.log;
     EXPECT_NE(m.log.find(", 0 gave up"), std::string::npos) << m.log;
+}
+
+namespace
+{
+// A unit box moved by offset (off the octree's planes), each side n x n quads, as an ASCII
+// STL; with jitter > 0 every triangle has its own three corners, each moved by up to jitter
+// per coordinate (a CAD export that writes its faces apart: no vertex is shared, every edge
+// is open).
+std::string boxStl(int n, double jitter, double offset = 0.0123)
+{
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-jitter, jitter);
+    std::ostringstream out;
+    out.precision(12);
+    out << "solid box\n";
+    auto corner = [&](std::array<double, 3> p)
+    {
+        for (double& x : p) x += offset + (jitter > 0.0 ? u(rng) : 0.0);
+        out << "      vertex " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+    };
+    auto tri = [&](const std::array<double, 3>& a, const std::array<double, 3>& b,
+                   const std::array<double, 3>& c)
+    {
+        out << "  facet normal 0 0 0\n    outer loop\n";
+        corner(a);
+        corner(b);
+        corner(c);
+        out << "    endloop\n  endfacet\n";
+    };
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side)
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j)
+                {
+                    // (u, v) in the side's plane, w = side; corners counter-clockwise seen
+                    // from outside.
+                    auto at = [&](int a, int b)
+                    {
+                        std::array<double, 3> p{};
+                        p[axis] = side;
+                        p[(axis + 1) % 3] = double(a) / n;
+                        p[(axis + 2) % 3] = double(b) / n;
+                        return p;
+                    };
+                    const auto p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1),
+                               p01 = at(i, j + 1);
+                    if (side == 1)
+                    {
+                        tri(p00, p10, p11);
+                        tri(p00, p11, p01);
+                    }
+                    else
+                    {
+                        tri(p00, p11, p10);
+                        tri(p00, p01, p11);
+                    }
+                }
+    out << "endsolid box\n";
+    return out.str();
+}
+} // namespace
+
+// A box exported face by face (no shared vertex, corners a rounding apart): the seams are
+// welded before meshing, so it is meshed as the same box exported whole is: the same twelve
+// curves and eight nodes, and about as many samples of its edges on mesh edges (without the
+// welding: 151 curves, 256 nodes, 226 points given up).
+TEST(FeatureCaptureWorkflow, UnweldedBoxIsWeldedAndMeshedAsTheWholeOne)
+{
+    auto mesh = [](const std::string& name, double jitter)
+    {
+        const fs::path c = scratchDir(name);
+        std::ofstream(c / "box.stl") << boxStl(5, jitter);
+        std::ofstream(c / "system" / "meshDict")
+            << "FoamFile\n{\n    version 2.0;\n    format ascii;\n"
+               "    class dictionary;\n    object meshDict;\n}\n"
+               "surfaceFile \"box.stl\";\nmaxCellSize 0.1;\n";
+        return runPolyMesher(c, 2);
+    };
+    const Meshed whole = mesh("wholeBox", 0.0), apart = mesh("unweldedBox", 1e-6);
+    ASSERT_EQ(whole.status, 0) << whole.log;
+    ASSERT_EQ(apart.status, 0) << apart.log;
+    EXPECT_NE(apart.log.find("open edges 900 -> 0"), std::string::npos) << apart.log;
+    for (const Meshed* m : {&whole, &apart})
+        EXPECT_NE(m->log.find("feature chains: 12 curves (0 concave), 8 nodes; 8 nodes and 12 "
+                              "curves found on the mesh"),
+                  std::string::npos)
+            << m->log;
+    EXPECT_LT(apart.fidelityMax, 0.05);
+    const fs::path judge = whole.caseDir / "box.stl";
+    const CurveCoverage cw = coverage(whole.caseDir, judge, 1e-3);
+    const CurveCoverage ca = coverage(apart.caseDir, judge, 1e-3);
+    EXPECT_EQ(ca.nConvex, 12);
+    EXPECT_LE(ca.uncoveredConvex, cw.uncoveredConvex + 39);
+    std::cout << "    box: uncovered samples " << cw.uncoveredConvex << " whole, "
+              << ca.uncoveredConvex << " welded (of 39 per curve)\n";
+    expectOpenFoamMeshOk(apart.caseDir);
 }

@@ -10,6 +10,8 @@
 #include "core/Log.hpp"
 #include "fitting/BoundaryFitter.hpp"
 #include "mesh/PolyMeshIO.hpp"
+#include "octree/Octree.hpp"
+#include "octree/OctreeSettings.hpp"
 #include "quality/MeshQualityLimits.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
@@ -36,9 +38,11 @@ int main(int argc, char** argv)
             const fs::path caseDir = a.caseDir();
             const fs::path dictFile = caseDir / "system" / "meshDict";
             const pm::Dictionary meshDict = pm::Dictionary::readFile(dictFile);
-            const fs::path surfaceFile = caseDir / meshDict.get<std::string>("surfaceFile");
-
-            const pm::TriSurface surface = pm::readSurface(surfaceFile);
+            // The surface as the octree stage read it (its seams welded alike).
+            const pm::OctreeSettings octreeSettings =
+                pm::readOctreeSettings(meshDict, caseDir, false);
+            const fs::path surfaceFile = octreeSettings.surfaceFile;
+            const pm::TriSurface surface = pm::readMeshSurface(octreeSettings);
             pm::info() << "Surface " << surfaceFile.string() << ": " << surface.nTriangles()
                        << " triangles, " << surface.patches.size() << " patches\n";
             const pm::SurfaceSearch search(surface);

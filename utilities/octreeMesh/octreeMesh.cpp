@@ -41,7 +41,7 @@ int main(int argc, char** argv)
                     info() << "meshDict: '" << k
                            << "' is for a later stage, not used by octreeMesh\n";
             }
-            const TriSurface surface = readSurface(settings.surfaceFile);
+            const TriSurface surface = readMeshSurface(settings);
             const RefinementGeometry extra = loadRefinementGeometry(settings);
             info() << "Read " << settings.surfaceFile.string() << ": " << surface.nTriangles()
                    << " triangles, " << surface.nPatches() << " patches in " << step.seconds()

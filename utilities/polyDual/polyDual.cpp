@@ -16,6 +16,8 @@
 #include "dual/PolyDual.hpp"
 #include "mesh/PolyMeshIO.hpp"
 #include "morph/TemplateMorph.hpp"
+#include "octree/Octree.hpp"
+#include "octree/OctreeSettings.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "workflow/ConcaveCornerPeel.hpp"
@@ -84,9 +86,10 @@ int main(int argc, char** argv)
                 const pm::Dictionary meshDict = theCase.readMeshDict();
                 if (meshDict.found("surfaceFile"))
                 {
-                    const fs::path file =
-                        theCase.surfaceFile(meshDict.get<std::string>("surfaceFile"));
-                    surface = std::make_unique<pm::TriSurface>(pm::readSurface(file));
+                    // The surface as the octree stage read it (its seams welded alike).
+                    const pm::OctreeSettings settings =
+                        pm::readOctreeSettings(meshDict, theCase.root(), false);
+                    surface = std::make_unique<pm::TriSurface>(pm::readMeshSurface(settings));
                     search = std::make_unique<pm::SurfaceSearch>(*surface);
                     for (const auto& sp : surface->patches)
                     {
@@ -109,7 +112,7 @@ int main(int argc, char** argv)
                     const pm::SurfaceSearch* s = search.get();
                     dualOptions.patchOfFace = [s](const pm::Point& c)
                     { return s->nearest(c).patch; };
-                    pm::info() << "Patches from surface " << file.string() << ": "
+                    pm::info() << "Patches from surface " << settings.surfaceFile.string() << ": "
                                << dualOptions.patches.size() << " patches" << std::endl;
                 }
             }
