@@ -1141,10 +1141,11 @@ label Octree::classify(bool verbose)
         for (label c = 0; c < nComp; ++c) nCandidates += !compOnBoundary[c];
         if (nCandidates == 0)
         {
+            const std::string where = describeLeaks(compOnBoundary);
             fatal("octree: every region connects to the octree root box: the surface " +
-                  settings_.surfaceFile.string() + " is not closed at the local cell size" +
-                  describeLeaks(compOnBoundary) +
-                  " (close the surface there, refine near the gaps or give locationInMesh)");
+                  settings_.surfaceFile.string() + " is not closed at the local cell size" + where +
+                  (where.empty() ? " (close the surface" : " (close the surface there") +
+                  ", refine near the gaps or give locationInMesh)");
         }
         if (nCandidates == 1)
         {
