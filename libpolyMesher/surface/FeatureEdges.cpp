@@ -52,51 +52,70 @@ std::vector<std::vector<label>> seamPartners(const TriSurface& s, const SurfaceE
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double cell = std::max(sorted[sorted.size() / 2], 1e-12 * (bb.max - bb.min).norm());
     if (!(cell > 0.0)) return partners;
-    // Uniform grid of the median edge length; each edge in the cells its box (grown by the
-    // cap) overlaps, at most 64 per axis so a few long edges cannot blow it up.
+    // Uniform grid of the median edge length. Each edge's midpoint goes in its one cell; each
+    // edge then visits the cells its box (grown by the cap) overlaps, at most 64 per axis so a
+    // few long edges cannot blow it up, and meets the midpoints there: filing every edge in
+    // every cell of its box (up to 64^3) took 400 MB of hash-map nodes for the sliver edges
+    // of buildings. Cells are told apart by their hashed key only (colliding cells share one).
     auto key = [](std::int64_t i, std::int64_t j, std::int64_t k)
     { return (i * 73856093) ^ (j * 19349663) ^ (k * 83492791); };
-    std::unordered_map<std::int64_t, std::vector<label>> grid;
     auto cellOf = [&](double x, int axis)
     { return static_cast<std::int64_t>(std::floor((x - bb.min[axis]) / cell)); };
+    std::vector<Point> mid(open.size());
+    std::vector<std::pair<std::int64_t, label>> byCell; // (key of the midpoint's cell, edge)
+    byCell.reserve(open.size());
     for (std::size_t i = 0; i < open.size(); ++i)
     {
         const auto& e = edges.edges[open[i]];
+        mid[i] = 0.5 * (s.points[e[0]] + s.points[e[1]]);
+        if (!(lengths[i] > 0.0)) continue;
+        const Point& m = mid[i];
+        byCell.emplace_back(key(cellOf(m[0], 0), cellOf(m[1], 1), cellOf(m[2], 2)),
+                            static_cast<label>(i));
+    }
+    std::sort(byCell.begin(), byCell.end());
+    std::unordered_map<std::int64_t, std::size_t> firstInCell; // key -> first slot in byCell
+    firstInCell.reserve(byCell.size());
+    for (std::size_t k = 0; k < byCell.size(); ++k)
+        if (k == 0 || byCell[k].first != byCell[k - 1].first)
+            firstInCell.emplace(byCell[k].first, k);
+    const double cosParallel = std::cos(10.0 * pi / 180.0);
+    // j ascending, so each edge's partners come ascending (a repeated key repeats a partner).
+    for (std::size_t j = 0; j < open.size(); ++j)
+    {
+        if (!(lengths[j] > 0.0)) continue;
+        const auto& f = edges.edges[open[j]];
+        const Point c = s.points[f[0]], d = s.points[f[1]];
+        const Vector v = (d - c) / lengths[j];
         std::int64_t lo[3], hi[3];
         for (int a = 0; a < 3; ++a)
         {
-            const double x0 = std::min(s.points[e[0]][a], s.points[e[1]][a]) - cap;
-            const double x1 = std::max(s.points[e[0]][a], s.points[e[1]][a]) + cap;
+            const double x0 = std::min(s.points[f[0]][a], s.points[f[1]][a]) - cap;
+            const double x1 = std::max(s.points[f[0]][a], s.points[f[1]][a]) + cap;
             lo[a] = cellOf(x0, a);
             hi[a] = std::min(cellOf(x1, a), lo[a] + 63);
         }
         for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
             for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
                 for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-                    grid[key(x, y, z)].push_back(static_cast<label>(i));
-    }
-    const double cosParallel = std::cos(10.0 * pi / 180.0);
-    for (std::size_t i = 0; i < open.size(); ++i)
-    {
-        const auto& e = edges.edges[open[i]];
-        const Point a = s.points[e[0]], b = s.points[e[1]];
-        const Point m = 0.5 * (a + b);
-        const double tol = std::min(0.1 * lengths[i], cap);
-        if (!(lengths[i] > 0.0)) continue;
-        const Vector u = (b - a) / lengths[i];
-        const auto it = grid.find(key(cellOf(m[0], 0), cellOf(m[1], 1), cellOf(m[2], 2)));
-        if (it == grid.end()) continue;
-        for (const label j : it->second)
-        {
-            if (j == static_cast<label>(i) || !(lengths[j] > 0.0)) continue;
-            const auto& f = edges.edges[open[j]];
-            const Point c = s.points[f[0]], d = s.points[f[1]];
-            const Vector v = (d - c) / lengths[j];
-            if (std::abs(u.dot(v)) < cosParallel) continue;
-            const double t = std::clamp((m - c).dot(v), 0.0, lengths[j]);
-            if ((m - (c + t * v)).norm() > tol) continue;
-            partners[i].push_back(j);
-        }
+                {
+                    const std::int64_t k = key(x, y, z);
+                    const auto it = firstInCell.find(k);
+                    if (it == firstInCell.end()) continue;
+                    for (std::size_t q = it->second; q < byCell.size() && byCell[q].first == k; ++q)
+                    {
+                        const label i = byCell[q].second;
+                        if (i == static_cast<label>(j)) continue;
+                        const auto& e = edges.edges[open[i]];
+                        const Vector u = (s.points[e[1]] - s.points[e[0]]) / lengths[i];
+                        if (std::abs(u.dot(v)) < cosParallel) continue;
+                        const Point& m = mid[i];
+                        const double tol = std::min(0.1 * lengths[i], cap);
+                        const double t = std::clamp((m - c).dot(v), 0.0, lengths[j]);
+                        if ((m - (c + t * v)).norm() > tol) continue;
+                        partners[i].push_back(static_cast<label>(j));
+                    }
+                }
     }
     return partners;
 }
