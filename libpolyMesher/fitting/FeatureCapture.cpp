@@ -20,6 +20,7 @@
 #include "fitting/QualityGuard.hpp"
 #include "fitting/Smoother.hpp"
 #include "surface/FeatureEdges.hpp"
+#include "surface/SurfaceEdges.hpp"
 #include "surface/SurfaceIntersections.hpp"
 
 namespace pm
@@ -39,60 +40,66 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
     SurfaceFeatures sf;
     FeatureEdgeOptions fo;
     fo.featureAngle = featureAngle;
-    const FeatureEdges fe = findFeatureEdges(surface, fo);
+    // One edge table for the features, the regions and the parts: sorting a large surface's
+    // sides is the costly part of each.
+    const SurfaceEdges se(surface);
+    const FeatureEdges fe = findFeatureEdges(surface, se, fo);
     sf.edges = fe.edges;
     sf.corners = fe.corners;
     sf.chains = fe.chains;
-    // Flood fill triangles across edges that are not features.
+    // Union-find over triangles: regions joined by a non-feature edge, parts by any edge.
     const label nT = surface.nTriangles();
-    std::vector<std::pair<std::array<label, 2>, label>> edgeTri;
-    edgeTri.reserve(3 * nT);
-    for (label t = 0; t < nT; ++t)
+    std::vector<label> region(nT), part(nT);
+    for (label t = 0; t < nT; ++t) region[t] = part[t] = t;
+    auto join = [](std::vector<label>& parent, label t0, label t1)
     {
-        const auto& tr = surface.triangles[t];
-        for (int k = 0; k < 3; ++k)
+        const label a = rootOf(parent, t0), b = rootOf(parent, t1);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    };
+    // fe.edges is the sorted subset of se.edges that are features: walked alongside.
+    std::size_t f = 0;
+    for (label e = 0; e < se.nEdges(); ++e)
+    {
+        while (f < fe.edges.size() && fe.edges[f] < se.edges[e]) ++f;
+        const bool feature = f < fe.edges.size() && fe.edges[f] == se.edges[e];
+        const label* first = se.facesBegin(e);
+        for (const label* it = first + 1; it != se.facesEnd(e); ++it)
         {
-            const label a = tr[k], b = tr[(k + 1) % 3];
-            edgeTri.push_back({{std::min(a, b), std::max(a, b)}, t});
+            join(part, *first, *it);
+            if (!feature) join(region, *first, *it);
         }
     }
-    // In parallel: the same order as a serial sort (the entries are distinct or equal).
-    tbb::parallel_sort(edgeTri.begin(), edgeTri.end());
-    auto isFeature = [&](const std::array<label, 2>& e)
-    { return std::binary_search(sf.edges.begin(), sf.edges.end(), e); };
-    // Union-find over triangles joined by a non-feature edge.
-    std::vector<label> parent(nT);
-    for (label t = 0; t < nT; ++t) parent[t] = t;
-    auto findRoot = [&parent](label t) { return rootOf(parent, t); };
-    for (std::size_t i = 0; i < edgeTri.size();)
+    // SurfaceEdges leaves out the collapsed sides (both ends one point); the triangles with
+    // a collapsed side at the same point stay joined through it, as they always were.
     {
-        std::size_t j = i;
-        while (j < edgeTri.size() && edgeTri[j].first == edgeTri[i].first) ++j;
-        if (!isFeature(edgeTri[i].first))
-        {
-            const label t0 = edgeTri[i].second;
-            for (auto it = edgeTri.begin() + i + 1; it != edgeTri.begin() + j; ++it)
+        std::vector<std::pair<label, label>> collapsed; // (point, triangle)
+        for (label t = 0; t < nT; ++t)
+            for (int k = 0; k < 3; ++k)
+                if (surface.triangles[t][k] == surface.triangles[t][(k + 1) % 3])
+                    collapsed.emplace_back(surface.triangles[t][k], t);
+        std::sort(collapsed.begin(), collapsed.end());
+        for (std::size_t i = 1; i < collapsed.size(); ++i)
+            if (collapsed[i].first == collapsed[i - 1].first)
             {
-                const label a = findRoot(t0), b = findRoot(it->second);
-                if (a != b) parent[std::max(a, b)] = std::min(a, b);
+                join(part, collapsed[i - 1].second, collapsed[i].second);
+                join(region, collapsed[i - 1].second, collapsed[i].second);
             }
-        }
-        i = j;
     }
     // Across smooth seams (unwelded vertices, T-junctions) the triangles are one region too.
-    for (const auto& [t0, t1] : fe.seams)
+    for (const auto& [t0, t1] : fe.seams) join(region, t0, t1);
+    // Roots are the lowest triangle of their set, so one ascending pass numbers the sets.
+    auto number = [nT](std::vector<label>& parent, std::vector<label>& setOf, label& nSets)
     {
-        const label a = findRoot(t0), b = findRoot(t1);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-    sf.triangleRegion.assign(nT, 0);
-    std::vector<label> regionOfRoot(nT, noLabel);
-    for (label t = 0; t < nT; ++t)
-    {
-        const label r = findRoot(t);
-        if (regionOfRoot[r] == noLabel) regionOfRoot[r] = sf.nRegions++;
-        sf.triangleRegion[t] = regionOfRoot[r];
-    }
+        setOf.assign(nT, 0);
+        for (label t = 0; t < nT; ++t)
+        {
+            const label r = parent[parent[t]];
+            parent[t] = r;
+            setOf[t] = r == t ? nSets++ : setOf[r];
+        }
+    };
+    number(region, sf.triangleRegion, sf.nRegions);
+    number(part, sf.trianglePart, sf.nParts);
     return sf;
 }
 
@@ -473,44 +480,26 @@ label dropShallowCrossings(const TriSurface& s, double featureAngle,
 }
 
 // Per triangle, whether its normal points out of the mesh (+1) or into it (-1), by connected
-// part of the surface (triangles joined by edges): the boundary faces nearest to the part's
-// triangles vote (faceTriangle by boundary face), and a part that is mostly inside out is
-// flipped as a whole, as exports flip whole bodies; a part not seen keeps its normals.
+// part of the surface (sf.trianglePart): the boundary faces nearest to the part's triangles
+// vote (faceTriangle by boundary face), and a part that is mostly inside out is flipped as a
+// whole, as exports flip whole bodies; a part not seen keeps its normals.
 std::vector<signed char> outwardSigns(const PolyMesh& mesh, const TriSurface& s,
+                                      const SurfaceFeatures& sf,
                                       const std::vector<label>& faceTriangle,
                                       const FittingGeometry& geom)
 {
     const label nI = mesh.nInternalFaces();
     const label nT = s.nTriangles();
-    std::vector<std::array<label, 3>> edgeTri; // (lower point, higher point, triangle)
-    edgeTri.reserve(3 * static_cast<std::size_t>(nT));
-    for (label t = 0; t < nT; ++t)
-        for (int k = 0; k < 3; ++k)
-        {
-            const label a = s.triangles[t][k], b = s.triangles[t][(k + 1) % 3];
-            edgeTri.push_back({std::min(a, b), std::max(a, b), t});
-        }
-    std::sort(edgeTri.begin(), edgeTri.end());
-    std::vector<label> parent(nT);
-    for (label t = 0; t < nT; ++t) parent[t] = t;
-    for (std::size_t i = 1; i < edgeTri.size(); ++i)
-        if (edgeTri[i][0] == edgeTri[i - 1][0] && edgeTri[i][1] == edgeTri[i - 1][1])
-        {
-            const label a = rootOf(parent, edgeTri[i][2]), b = rootOf(parent, edgeTri[i - 1][2]);
-            if (a != b) parent[std::max(a, b)] = std::min(a, b);
-        }
-    // Roots link to lower triangles, so one ascending pass flattens the forest.
-    for (label t = 0; t < nT; ++t) parent[t] = parent[parent[t]];
-    std::vector<double> vote(nT, 0.0);
+    std::vector<double> vote(sf.nParts, 0.0);
     for (std::size_t b = 0; b < faceTriangle.size(); ++b)
     {
         const label t = faceTriangle[b];
         if (t == noLabel) continue;
         const double o = geom.faceAreas[nI + static_cast<label>(b)].dot(s.areaNormal(t));
-        vote[parent[t]] += o > 0 ? 1.0 : (o < 0 ? -1.0 : 0.0);
+        vote[sf.trianglePart[t]] += o > 0 ? 1.0 : (o < 0 ? -1.0 : 0.0);
     }
     std::vector<signed char> sign(nT, 1);
-    for (label t = 0; t < nT; ++t) sign[t] = vote[parent[t]] < 0.0 ? -1 : 1;
+    for (label t = 0; t < nT; ++t) sign[t] = vote[sf.trianglePart[t]] < 0.0 ? -1 : 1;
     return sign;
 }
 
@@ -635,7 +624,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     // The curves, and the chains of mesh edges that will follow them: the feature curves,
     // then the crossing curves (appended once the mesh has told which are concave). Their
     // concavity is seen from the mesh, whichever way the export's normals point.
-    FeatureCurves fc = featureCurves(s, sf.chains, outwardSigns(mesh, s, faceTriangle, geom));
+    FeatureCurves fc = featureCurves(s, sf.chains, outwardSigns(mesh, s, sf, faceTriangle, geom));
     std::size_t firstCrossingCurve = fc.curves.size();
     if (!crossings.curves.empty())
     {

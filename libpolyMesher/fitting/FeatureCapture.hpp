@@ -107,8 +107,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options, FittingGeometry& geom);
 
-// Surface regions separated by the feature edges (one label per triangle) and the
-// feature edges themselves as point pairs.
+// Surface regions separated by the feature edges (one label per triangle), the feature
+// edges themselves as point pairs, and the connected parts of the surface (triangles
+// joined by edges, one label per triangle), all from one sort of the triangles' edges.
 struct SurfaceFeatures
 {
     std::vector<std::array<label, 2>> edges;
@@ -116,6 +117,8 @@ struct SurfaceFeatures
     std::vector<std::vector<label>> chains; // surface points along each chain (FeatureEdges)
     std::vector<label> triangleRegion;
     label nRegions = 0;
+    std::vector<label> trianglePart; // numbered by their lowest triangle, ascending
+    label nParts = 0;
 };
 SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle);
 } // namespace pm

@@ -130,8 +130,13 @@ label FeatureEdges::count(Reason r) const
 
 FeatureEdges findFeatureEdges(const TriSurface& s, const FeatureEdgeOptions& options)
 {
+    return findFeatureEdges(s, SurfaceEdges(s), options);
+}
+
+FeatureEdges findFeatureEdges(const TriSurface& s, const SurfaceEdges& edges,
+                              const FeatureEdgeOptions& options)
+{
     FeatureEdges result;
-    const SurfaceEdges edges(s);
     const label nE = edges.nEdges();
     std::vector<std::uint8_t> why(nE, 0);
     const double cosLimit = std::cos(options.featureAngle * pi / 180.0);

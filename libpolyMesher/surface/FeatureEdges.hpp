@@ -73,7 +73,12 @@ public:
     label count(Reason r) const;
 };
 
+class SurfaceEdges;
+
 FeatureEdges findFeatureEdges(const TriSurface& s, const FeatureEdgeOptions& options = {});
+// The same on the surface's edges built by the caller (edges of s), who needs them too.
+FeatureEdges findFeatureEdges(const TriSurface& s, const SurfaceEdges& edges,
+                              const FeatureEdgeOptions& options = {});
 
 // OpenFOAM edgeMesh/featureEdgeMesh file (FoamFile class featureEdgeMesh; points used by
 // the feature edges, then the edges), which surfaceFeatureConvert and snappyHexMesh read.

@@ -3,6 +3,7 @@
 #include "TestMeshes.hpp"
 #include "fitting/BoundaryFitter.hpp"
 #include "fitting/CellGeometry.hpp"
+#include "fitting/FeatureCapture.hpp"
 
 using namespace pm;
 
@@ -103,4 +104,32 @@ TEST(FeatureCapture, RotatedBlockOntoSharpBoxFollowsEveryEdge)
               << ", skew " << r.stats.maxSkewness << ", edge points " << r.features.nEdgePoints
               << ", refused " << r.features.nRejected << ", uncovered samples " << totalUncovered
               << "\n";
+}
+
+// The surface's regions (split by the feature edges) and its connected parts come from one
+// table of edges: two boxes apart are two parts of six regions each, every region inside
+// one part, the parts numbered by their lowest triangle.
+TEST(FeatureCapture, SurfaceFeaturesTellPartsAndRegions)
+{
+    TriSurface s = test::boxSurface(2, 1.0, false);
+    const TriSurface other = test::boxSurface(2, 1.0, false);
+    const label nT0 = s.nTriangles(), nP0 = s.nPoints();
+    for (const Point& p : other.points) s.points.push_back(p + Point(3.0, 0.0, 0.0));
+    for (const auto& t : other.triangles)
+        s.triangles.push_back({t[0] + nP0, t[1] + nP0, t[2] + nP0});
+    s.trianglePatch.insert(s.trianglePatch.end(), other.trianglePatch.begin(),
+                           other.trianglePatch.end());
+    const SurfaceFeatures sf = surfaceFeatures(s, 45.0);
+    EXPECT_EQ(sf.edges.size(), std::size_t(2 * 12 * 2));
+    EXPECT_EQ(sf.nRegions, 12);
+    EXPECT_EQ(sf.nParts, 2);
+    ASSERT_EQ(sf.trianglePart.size(), std::size_t(s.nTriangles()));
+    std::vector<label> partOfRegion(sf.nRegions, noLabel);
+    for (label t = 0; t < s.nTriangles(); ++t)
+    {
+        EXPECT_EQ(sf.trianglePart[t], t < nT0 ? 0 : 1) << "triangle " << t;
+        label& p = partOfRegion[sf.triangleRegion[t]];
+        if (p == noLabel) p = sf.trianglePart[t];
+        EXPECT_EQ(p, sf.trianglePart[t]) << "region " << sf.triangleRegion[t];
+    }
 }
