@@ -87,19 +87,16 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
     }
     // Across smooth seams (unwelded vertices, T-junctions) the triangles are one region too.
     for (const auto& [t0, t1] : fe.seams) join(region, t0, t1);
-    // Roots are the lowest triangle of their set, so one ascending pass numbers the sets.
-    auto number = [nT](std::vector<label>& parent, std::vector<label>& setOf, label& nSets)
+    // Roots are the lowest triangle of their set and every other triangle links to a lower
+    // one, so one ascending pass numbers the sets in place (no second array per triangle).
+    auto number = [nT](std::vector<label>& parent, label& nSets)
     {
-        setOf.assign(nT, 0);
-        for (label t = 0; t < nT; ++t)
-        {
-            const label r = parent[parent[t]];
-            parent[t] = r;
-            setOf[t] = r == t ? nSets++ : setOf[r];
-        }
+        for (label t = 0; t < nT; ++t) parent[t] = parent[t] == t ? nSets++ : parent[parent[t]];
     };
-    number(region, sf.triangleRegion, sf.nRegions);
-    number(part, sf.trianglePart, sf.nParts);
+    number(region, sf.nRegions);
+    number(part, sf.nParts);
+    sf.triangleRegion = std::move(region);
+    sf.trianglePart = std::move(part);
     return sf;
 }
 
@@ -585,7 +582,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
 {
     FeatureCaptureResult res;
     const TriSurface& s = surface.surface();
-    const SurfaceFeatures sf = surfaceFeatures(s, options.featureAngle);
+    SurfaceFeatures sf = surfaceFeatures(s, options.featureAngle);
     res.nFeatureEdges = static_cast<label>(sf.edges.size());
     res.nCorners = static_cast<label>(sf.corners.size());
     res.nRegions = sf.nRegions;
@@ -625,6 +622,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     // then the crossing curves (appended once the mesh has told which are concave). Their
     // concavity is seen from the mesh, whichever way the export's normals point.
     FeatureCurves fc = featureCurves(s, sf.chains, outwardSigns(mesh, s, sf, faceTriangle, geom));
+    std::vector<label>().swap(sf.trianglePart); // not needed after the signs: a label a triangle
     std::size_t firstCrossingCurve = fc.curves.size();
     if (!crossings.curves.empty())
     {
