@@ -430,17 +430,32 @@ OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<l
     std::vector<label> alone;
     {
         std::vector<std::uint64_t> used(L.inner.size(), 0);
-        Neighbourhood nb;
+        // The point's cells (those of its faces) and, through their faces, the cells on both
+        // sides of every face of them: the cells of the neighbourhood's faces, read straight
+        // from L (a whole Neighbourhood built per point, in this thread, was most of the
+        // colouring's time). Or-ing a cell twice changes nothing.
+        std::vector<label> lCells;
         for (std::size_t t = 0; t < tried.size(); ++t)
         {
             const label i = tried[t];
-            nb.lFaces.assign(pointFaces.begin() + start[i], pointFaces.begin() + start[i + 1]);
-            nb.build(L);
-            std::uint64_t taken = 0;
-            for (label f : nb.uFaces)
+            lCells.clear();
+            for (label j = start[i]; j < start[i + 1]; ++j)
             {
-                taken |= used[L.own[f]];
-                if (L.internal(f)) taken |= used[L.nei[f]];
+                const label k = pointFaces[j];
+                for (label c : {L.own[k], L.internal(k) ? L.nei[k] : label(-1)})
+                {
+                    if (c >= 0 && std::find(lCells.begin(), lCells.end(), c) == lCells.end())
+                        lCells.push_back(c);
+                }
+            }
+            std::uint64_t taken = 0;
+            for (label c : lCells)
+            {
+                for (const label* fp = L.begin(c); fp != L.end(c); ++fp)
+                {
+                    taken |= used[L.own[*fp]];
+                    if (L.internal(*fp)) taken |= used[L.nei[*fp]];
+                }
             }
             if (~taken == 0)
             {
@@ -452,7 +467,7 @@ OrthogonalityPolishStats polishOrthogonality(PolyMesh& mesh, const std::vector<l
             while (taken >> k & 1) ++k;
             colour[t] = static_cast<std::uint8_t>(k);
             nColours = std::max<label>(nColours, k + 1);
-            for (label c : nb.lCells) used[c] |= std::uint64_t(1) << k;
+            for (label c : lCells) used[c] |= std::uint64_t(1) << k;
         }
     }
     std::vector<std::vector<label>> groups(nColours);

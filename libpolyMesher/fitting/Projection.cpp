@@ -223,6 +223,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     so.nBandLayers = options.nBandLayers;
     so.qualityGuardAngle = 90.0; // during attraction only validity matters
     SmootherBand band;           // the same band in every step but the extra ones
+    SmootherBand extraBand;      // theirs: the final relaxation then finds band still built
     so.bandCache = &band;
     const label nB = static_cast<label>(addr.boundaryPoints.size());
     // The points a step can move (the boundary points and the layers, ascending) and
@@ -311,6 +312,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                 for (label p : r.offSurfacePoints) moves[p] = 1;
                 so.bandSeeds = r.offSurfacePoints;
                 so.nBandLayers = options.extraStepBandLayers;
+                so.bandCache = &extraBand;
                 // Not in the last step: a boundary point the smoothing took only part of
                 // the way would lie on a chord, off the surface, with no step left.
                 so.smoothBoundary = options.smoothBoundaryInExtraSteps && step + 2 < nTotal;
@@ -323,6 +325,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     {
         so.nBandLayers = options.nBandLayers;
         so.bandSeeds.clear();
+        so.bandCache = &band;
         so.smoothBoundary = false;
         so.nIterations = options.finalRelaxSteps * options.interiorIterationsPerStep;
         clock.reset();

@@ -283,15 +283,19 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<char> cellMark;
     std::vector<label> refreshCells;
     const std::size_t maxRefresh = activeCells.size() / 4;
-    // Cells holding a point that was asked to move in the last iteration. A point none of
-    // whose cells is one stayed then and reads the same figures now (its cells' centres and
-    // volumes, its boundary neighbours, its own position and state): it stays again, with
-    // no proposal worked out. A bit per cell: the smoother's whole-band moves hold the
-    // fitting's memory peak on a large mesh.
+    // Cells holding a point that changed place in the last iteration, and the points that
+    // were asked to move then. A point not asked (it stayed) none of whose cells is one reads
+    // the same figures now (its cells' centres and volumes, its boundary neighbours, its own
+    // position and state: a point asked and put back is where it was, and figures worked out
+    // again from the same positions are the same): it stays again, with no proposal worked
+    // out. Bits: the smoother's whole-band moves hold the fitting's memory peak on a large
+    // mesh.
     // Allocated before the iterations' large buffers: a small block taken between them
     // kept the heap from shrinking (2 MiB more peak on the scaled elbow).
     std::vector<std::uint64_t> cellMoved((std::size_t(mesh.nCells()) + 63) / 64, 0);
+    std::vector<std::uint64_t> pointAsked((std::size_t(nP) + 63) / 64, 0);
     auto movedCell = [&](label c) { return (cellMoved[c >> 6] >> (c & 63)) & 1; };
+    auto asked = [&](label p) { return (pointAsked[p >> 6] >> (p & 63)) & 1; };
     for (int it = 0; it < options.nIterations; ++it)
     {
         if (it == 0)
@@ -318,7 +322,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               [&](std::size_t i)
                               {
                                   const label p = activePoint(c0 + i);
-                                  if (it > 0)
+                                  if (it > 0 && !asked(p))
                                   {
                                       bool around = false;
                                       for (label c : addr.pointCells[p]) around |= movedCell(c);
@@ -419,10 +423,16 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         if (nMoved == 0) break;
         // Every point SafeMove or the undos touched this iteration is one of the movers.
         std::fill(cellMoved.begin(), cellMoved.end(), 0);
+        std::fill(pointAsked.begin(), pointAsked.end(), 0);
         tbb::parallel_for(std::size_t(0), movers.size(),
                           [&](std::size_t k)
                           {
-                              for (label c : addr.pointCells[movers[k]])
+                              const label p = movers[k];
+                              std::atomic_ref<std::uint64_t>(pointAsked[p >> 6])
+                                  .fetch_or(std::uint64_t(1) << (p & 63),
+                                            std::memory_order_relaxed);
+                              if (mesh.points[p] == before[k]) return;
+                              for (label c : addr.pointCells[p])
                               {
                                   const std::uint64_t bit = std::uint64_t(1) << (c & 63);
                                   std::atomic_ref<std::uint64_t> word(cellMoved[c >> 6]);

@@ -5,6 +5,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 namespace pm
 {
@@ -540,27 +541,60 @@ WorstFacesResult lowerWorstFaces(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<label> byLevel, levelStart;
     auto findLevels = [&](const std::vector<label>& pts)
     {
+        // Per point, the cells it reads (each once), found in parallel: the serial pass below
+        // then only takes maxima (the reads collected, sorted and searched in one thread were
+        // most of this function's time).
+        const std::size_t nPts = pts.size();
+        std::vector<label> readStart(nPts + 1, 0), nReads(nPts);
+        tbb::parallel_for(std::size_t(0), nPts,
+                          [&](std::size_t ip)
+                          {
+                              label n = 0;
+                              forReads(pts[ip], [&](label) { ++n; });
+                              readStart[ip + 1] = n;
+                          });
+        for (std::size_t ip = 0; ip < nPts; ++ip) readStart[ip + 1] += readStart[ip];
+        std::vector<label> reads(readStart.back());
+        tbb::parallel_for(std::size_t(0), nPts,
+                          [&](std::size_t ip)
+                          {
+                              label* first = reads.data() + readStart[ip];
+                              label* last = first;
+                              forReads(pts[ip], [&](label c) { *last++ = c; });
+                              std::sort(first, last);
+                              nReads[ip] = static_cast<label>(std::unique(first, last) - first);
+                          });
         // The cells the points read, ascending; per cell the highest level of the points so
         // far that read it and that move it (no array of the mesh's size).
         std::vector<label> cells;
-        for (label p : pts) forReads(p, [&](label c) { cells.push_back(c); });
-        std::sort(cells.begin(), cells.end());
+        for (std::size_t ip = 0; ip < nPts; ++ip)
+            cells.insert(cells.end(), reads.begin() + readStart[ip],
+                         reads.begin() + readStart[ip] + nReads[ip]);
+        tbb::parallel_sort(cells.begin(), cells.end());
         cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
         auto slot = [&](label c)
         { return std::lower_bound(cells.begin(), cells.end(), c) - cells.begin(); };
+        tbb::parallel_for(std::size_t(0), nPts,
+                          [&](std::size_t ip)
+                          {
+                              for (label k = readStart[ip]; k < readStart[ip] + nReads[ip]; ++k)
+                                  reads[k] = static_cast<label>(slot(reads[k]));
+                          });
         std::vector<label> readLevel(cells.size(), 0), writeLevel(cells.size(), 0);
-        std::vector<label> level(pts.size());
+        std::vector<label> level(nPts);
         label nLevels = 0;
-        for (std::size_t ip = 0; ip < pts.size(); ++ip)
+        for (std::size_t ip = 0; ip < nPts; ++ip)
         {
             const label p = pts[ip];
+            const label* r0 = reads.data() + readStart[ip];
+            const label* r1 = r0 + nReads[ip];
             label l = 0;
-            forReads(p, [&](label c) { l = std::max(l, writeLevel[slot(c)]); });
+            for (const label* r = r0; r != r1; ++r) l = std::max(l, writeLevel[*r]);
             for (label c : addr.pointCells[p]) l = std::max(l, readLevel[slot(c)]);
             level[ip] = options.oneAtATime ? static_cast<label>(ip) + 1 : ++l;
             l = level[ip];
             nLevels = std::max(nLevels, l);
-            forReads(p, [&](label c) { readLevel[slot(c)] = std::max(readLevel[slot(c)], l); });
+            for (const label* r = r0; r != r1; ++r) readLevel[*r] = std::max(readLevel[*r], l);
             for (label c : addr.pointCells[p]) writeLevel[slot(c)] = l;
         }
         // The points by level, ascending within each.
