@@ -117,13 +117,7 @@ SeamWeldResult weldOpenSeams(TriSurface& s, const SeamWeldOptions& options)
         if (target[v] == v)
             newIndex[v] = static_cast<label>(kept.size()), kept.push_back(s.points[v]);
     for (label v = 0; v < n; ++v) newIndex[v] = newIndex[target[v]];
-    s.points = std::move(kept);
-    for (auto& t : s.triangles)
-        for (label& v : t) v = newIndex[v];
-    for (auto& e : s.featureEdges)
-        for (label& v : e) v = newIndex[v];
-    for (auto& ps : s.pointSubsets)
-        for (label& v : ps.items) v = newIndex[v];
+    replacePoints(s, std::move(kept), newIndex);
     const SurfaceEdges after(s);
     res.nOpenEdgesAfter = 0;
     for (label e = 0; e < after.nEdges(); ++e) res.nOpenEdgesAfter += after.nFaces(e) == 1;

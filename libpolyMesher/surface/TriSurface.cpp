@@ -146,13 +146,18 @@ label mergeCoincidentPoints(TriSurface& s, double relTol)
     const label removed = n - static_cast<label>(kept.size());
     if (removed == 0) return 0;
 
-    s.points = std::move(kept);
+    replacePoints(s, std::move(kept), newIndex);
+    return removed;
+}
+
+void replacePoints(TriSurface& s, std::vector<Point> points, const std::vector<label>& newIndex)
+{
+    s.points = std::move(points);
     for (auto& f : s.triangles)
         for (label& v : f) v = newIndex[v];
     for (auto& e : s.featureEdges)
         for (label& v : e) v = newIndex[v];
     for (auto& ps : s.pointSubsets)
         for (label& v : ps.items) v = newIndex[v];
-    return removed;
 }
 } // namespace pm

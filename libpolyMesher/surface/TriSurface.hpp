@@ -59,4 +59,9 @@ public:
 // triangles and feature edges. Deterministic: each point maps to the lowest-numbered
 // kept point within the tolerance. Returns the number of points removed.
 label mergeCoincidentPoints(TriSurface& surface, double relTol = 1e-9);
+
+// The surface's points replaced by points, every point reference (triangles, feature edges,
+// point subsets) renumbered by newIndex (old point -> new point), as a merge leaves them.
+void replacePoints(TriSurface& surface, std::vector<Point> points,
+                   const std::vector<label>& newIndex);
 } // namespace pm
