@@ -9,6 +9,7 @@
 
 #include <tbb/global_control.h>
 
+#include "TestNoise.hpp"
 #include "fitting/OrthogonalityPolish.hpp"
 #include "mesh/MeshBuilders.hpp"
 #include "quality/MeshQuality.hpp"
@@ -17,17 +18,6 @@ using namespace pm;
 
 namespace
 {
-// A fixed pseudo-random number in [-1, 1) for point i, coordinate c (splitmix64).
-double wobble(std::uint64_t i, int c)
-{
-    std::uint64_t x =
-        i * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(c) * 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 31;
-    x *= 0x94D049BB133111EBull;
-    x ^= x >> 29;
-    return static_cast<double>(x >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-}
-
 bool onWall(const Point& p)
 {
     for (int c = 0; c < 3; ++c)
@@ -45,7 +35,7 @@ PolyMesh shakenBox(label n, double amount)
     {
         Point& p = box.points[i];
         if (onWall(p)) continue;
-        for (int c = 0; c < 3; ++c) p[c] += amount / n * wobble(i, c);
+        for (int c = 0; c < 3; ++c) p[c] += amount / n * test::noise(i, c);
     }
     return box;
 }
@@ -160,7 +150,7 @@ TEST(OrthogonalityPolish, WallPointsSlideThroughPlaceAndLowerTheSumFurther)
         const int axis = wallAxis(p);
         if (axis < 0) continue;
         for (int c = 0; c < 3; ++c)
-            if (c != axis) p[c] += 0.3 / n * wobble(i + 7919, c);
+            if (c != axis) p[c] += 0.3 / n * test::noise(i + 7919, c);
     }
     std::vector<label> points;
     std::vector<Vector> normals;

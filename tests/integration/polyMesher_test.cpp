@@ -312,6 +312,16 @@ MeshedSharedCase meshSharedCase(const fs::path& from, const std::string& name)
     return m;
 }
 
+// Why a shared-case test cannot run here, empty when it can: the shared cases are read by
+// path and never copied into the repository, and the verdict is OpenFOAM's own checkMesh
+// (.ci/run installs it, so in CI neither is missing).
+std::string whyNotRunnable(const fs::path& from)
+{
+    if (!fs::exists(from / "system" / "meshDict")) return from.string() + " is absent";
+    if (!haveOpenFoam()) return "no OpenFOAM checkMesh";
+    return {};
+}
+
 struct LayeredBound
 {
     const char* name;
@@ -332,8 +342,7 @@ TEST_P(LayeredSharedCase, AverageNonOrthogonalityAndCoverage)
 {
     const LayeredBound b = GetParam();
     const fs::path from = sharedDir / "cases" / b.name;
-    if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
-    if (!haveOpenFoam()) GTEST_SKIP() << "no OpenFOAM checkMesh";
+    if (const std::string why = whyNotRunnable(from); !why.empty()) GTEST_SKIP() << why;
     const MeshedSharedCase m = meshSharedCase(from, b.name);
     const CommandResult& r = m.mesher;
     ASSERT_EQ(r.status, 0) << r.output;
@@ -384,8 +393,7 @@ TEST_P(UnlayeredSharedCase, AverageNonOrthogonality)
 {
     const UnlayeredBound b = GetParam();
     const fs::path from = sharedDir / "cases" / b.name;
-    if (!fs::exists(from / "system" / "meshDict")) GTEST_SKIP() << from << " is absent";
-    if (!haveOpenFoam()) GTEST_SKIP() << "no OpenFOAM checkMesh";
+    if (const std::string why = whyNotRunnable(from); !why.empty()) GTEST_SKIP() << why;
     const MeshedSharedCase m = meshSharedCase(from, b.name);
     const CommandResult& r = m.mesher;
     ASSERT_EQ(r.status, 0) << r.output;

@@ -9,6 +9,7 @@
 
 #include <tbb/global_control.h>
 
+#include "TestNoise.hpp"
 #include "core/Dictionary.hpp"
 #include "core/Error.hpp"
 #include "layers/BoundaryLayers.hpp"
@@ -32,18 +33,6 @@ BoundaryLayerSettings layersOn(const PolyMesh& m, label nLayers, double ratio = 
         s.patches[p].thicknessRatio = ratio;
     }
     return s;
-}
-
-// A fixed pseudo-random number in [-1, 1) for point i, coordinate c (splitmix64), the
-// same on every platform.
-double wobble(std::uint64_t i, int c)
-{
-    std::uint64_t x =
-        i * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(c) * 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 31;
-    x *= 0x94D049BB133111EBull;
-    x ^= x >> 29;
-    return static_cast<double>(x >> 11) / 9007199254740992.0 * 2.0 - 1.0;
 }
 
 void expectMeshOK(const PolyMesh& m)
@@ -177,7 +166,7 @@ TEST(BoundaryLayers, ShakenBoxLayersDoNotRaiseTheMaximumNonOrthogonality)
         for (int c = 0; c < 3; ++c)
         {
             const bool onWall = std::abs(p[c]) < 1e-12 || std::abs(p[c] - 1.0) < 1e-12;
-            if (!onWall) p[c] += 0.4 / 8.0 * wobble(i, c);
+            if (!onWall) p[c] += 0.4 / 8.0 * test::noise(i, c);
         }
     }
     const CheckMeshResults before = checkMeshQuality(box);
@@ -218,7 +207,7 @@ TEST(BoundaryLayers, SpreadingTheSqueezeLowersTheAverageNonOrthogonality)
                 if (onWall) continue;
                 if (thinFirstCells && std::abs(p[c] - h) < 1e-9) p[c] = 0.6 * h;
                 if (thinFirstCells && std::abs(p[c] - (1.0 - h)) < 1e-9) p[c] = 1.0 - 0.6 * h;
-                p[c] += (thinFirstCells ? 0.25 : 0.3) * h * wobble(i, c);
+                p[c] += (thinFirstCells ? 0.25 : 0.3) * h * test::noise(i, c);
             }
         }
         BoundaryLayerSettings spread = layersOn(box, 3, 1.2), plain = spread;
@@ -281,7 +270,7 @@ TEST(BoundaryLayers, PolishLowersTheAverageWithinTheMaxima)
             if (onWall) continue;
             if (std::abs(p[c] - h) < 1e-9) p[c] = 0.6 * h;
             if (std::abs(p[c] - (1.0 - h)) < 1e-9) p[c] = 1.0 - 0.6 * h;
-            p[c] += 0.25 * h * wobble(i, c);
+            p[c] += 0.25 * h * test::noise(i, c);
         }
     }
     BoundaryLayerSettings polish = layersOn(box, 3, 1.2), plain = polish;

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "TestNoise.hpp"
 #include "layers/SurfaceOrthogonaliser.hpp"
 #include "mesh/MeshBuilders.hpp"
 #include "quality/MeshQuality.hpp"
@@ -15,16 +16,6 @@ using namespace pm;
 
 namespace
 {
-double jitter(std::uint64_t i, int c)
-{
-    std::uint64_t x =
-        i * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(c) * 0xBF58476D1CE4E5B9ull;
-    x ^= x >> 31;
-    x *= 0x94D049BB133111EBull;
-    x ^= x >> 29;
-    return static_cast<double>(x >> 11) / 9007199254740992.0 * 2.0 - 1.0;
-}
-
 bool onWall(double x)
 {
     return std::abs(x) < 1e-12 || std::abs(x - 1.0) < 1e-12;
@@ -39,7 +30,7 @@ PolyMesh shakenBox()
         const Point q = p;
         for (int c = 0; c < 3; ++c)
         {
-            if (!onWall(q[c])) p[c] += 0.3 / 8.0 * jitter(i, c);
+            if (!onWall(q[c])) p[c] += 0.3 / 8.0 * test::noise(i, c);
         }
     }
     return box;
