@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 
 #include <tbb/parallel_for.h>
 
@@ -379,6 +380,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         double cosBefore = 1.0, skewBefore = 0.0; // worst around it before this iteration
         float stepScale = 1.0f;                   // halved at every undo
         char frozen = 0, undo = 0;
+        char asked = 0; // a mover in the last iteration
     };
     std::vector<PointState> state(active.size());
     // Trial positions of the movers only; SafeMove leaves their positions before the
@@ -387,6 +389,12 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<label> movers, undone, undonePoints, changedCells, backPoints;
     std::vector<std::pair<std::size_t, Point>> boundaryAsked; // by index into movers
     std::vector<char> cellMark(nC, 0);
+    // Cells with a point that changed place in the last iteration. A point that was not a
+    // mover then and none of whose cells is one reads the same figures now (its faces' planes
+    // and weights come from its cells, its boundary edges' other ends are points of them, its
+    // state is unchanged): it stays again, with no step worked out.
+    std::vector<std::uint64_t> cellMoved((std::size_t(nC) + 63) / 64, 0);
+    auto movedCell = [&](label c) { return (cellMoved[c >> 6] >> (c & 63)) & 1; };
     auto pointWorst = [&](label p, double& wc, double& ws)
     {
         wc = 1.0;
@@ -477,6 +485,12 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                     to = mesh.points[p];
                     PointState& st = state[i];
                     if (st.frozen) return;
+                    if (options.skipUnchanged && it > 0 && !st.asked)
+                    {
+                        bool around = false;
+                        for (label c : addr.pointCells[p]) around |= movedCell(c);
+                        if (!around) return;
+                    }
                     pointWorst(p, st.cosBefore, st.skewBefore);
                     Vector step = st.stepScale * options.relax * planes.step(i, mesh.points[p]);
                     double volume = 0.0;
@@ -603,6 +617,22 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
             nMoved += mesh.points[active[movers[k]]] != moverBefore[k];
         res.nMoved += nMoved;
         if (nMoved == 0) break;
+        std::fill(cellMoved.begin(), cellMoved.end(), 0);
+        for (PointState& st : state) st.asked = 0;
+        tbb::parallel_for(std::size_t(0), movers.size(),
+                          [&](std::size_t k)
+                          {
+                              state[movers[k]].asked = 1;
+                              const label p = active[movers[k]];
+                              if (mesh.points[p] == moverBefore[k]) return;
+                              for (label c : addr.pointCells[p])
+                              {
+                                  const std::uint64_t bit = std::uint64_t(1) << (c & 63);
+                                  std::atomic_ref<std::uint64_t> word(cellMoved[c >> 6]);
+                                  if (!(word.load(std::memory_order_relaxed) & bit))
+                                      word.fetch_or(bit, std::memory_order_relaxed);
+                              }
+                          });
     }
     return res;
 }

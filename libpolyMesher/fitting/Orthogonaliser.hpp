@@ -45,6 +45,9 @@ struct OrthogonaliserOptions
     // between two faces' centres against their common edge), so with layers to come the
     // boundary points also turn their edges normal to it. Points off the surface keep theirs.
     double boundaryEdgeWeight = 0.0;
+    // A point that stayed in an iteration, none of whose cells changed, is not asked again
+    // (the same points either way; off only for the test that says so).
+    bool skipUnchanged = true;
     SafeMoveOptions safe;
 };
 

@@ -17,12 +17,13 @@ using namespace pm;
 
 namespace
 {
-OrthogonaliserResult run(PolyMesh& m, const std::vector<char>& fixed, int nThreads = 2)
+OrthogonaliserResult run(PolyMesh& m, const std::vector<char>& fixed, int nThreads = 2,
+                         const OrthogonaliserOptions& options = {})
 {
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, nThreads);
     MeshAddressing addr(m);
     FittingGeometry geom(m, addr);
-    return orthogonalise(m, addr, fixed, OrthogonaliserOptions{}, nullptr, geom);
+    return orthogonalise(m, addr, fixed, options, nullptr, geom);
 }
 } // namespace
 
@@ -158,6 +159,41 @@ TEST(Orthogonaliser, SameResultWithOneAndTwoThreads)
     PolyMesh b = a;
     run(a, {}, 1);
     run(b, {}, 2);
+    ASSERT_EQ(a.points.size(), b.points.size());
+    for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << i;
+}
+
+// The points not asked again (they stayed, and nothing around them moved) would have stayed:
+// the same points and counts as when every active point is asked in every iteration. Two
+// jittered corners of an orthogonal block, so most points converge early and are skipped.
+TEST(Orthogonaliser, SkippingUnchangedPointsGivesTheSamePoints)
+{
+    PolyMesh a = test::hexBlock(12, 0.0, 1.0);
+    {
+        const MeshAddressing addr(a);
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<double> u(-0.25 / 12, 0.25 / 12);
+        for (label p = 0; p < a.nPoints(); ++p)
+        {
+            const Point& x = a.points[p];
+            const bool corner = (x.x() < 0.3 && x.y() < 0.3 && x.z() < 0.3) ||
+                                (x.x() > 0.7 && x.y() > 0.7 && x.z() > 0.4);
+            if (addr.isBoundaryPoint[p] || !corner) continue;
+            a.points[p] += Vector(u(rng), u(rng), u(rng));
+        }
+    }
+    PolyMesh b = a;
+    OrthogonaliserOptions all;
+    all.skipUnchanged = false;
+    OrthogonaliserOptions skip = all;
+    skip.skipUnchanged = true;
+    const OrthogonaliserResult ra = run(a, {}, 2, all);
+    const OrthogonaliserResult rb = run(b, {}, 2, skip);
+    EXPECT_GT(ra.nMoved, 0);
+    EXPECT_GT(ra.nIterations, 2);
+    EXPECT_EQ(ra.nMoved, rb.nMoved);
+    EXPECT_EQ(ra.nUndone, rb.nUndone);
+    EXPECT_EQ(ra.nIterations, rb.nIterations);
     ASSERT_EQ(a.points.size(), b.points.size());
     for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << i;
 }
