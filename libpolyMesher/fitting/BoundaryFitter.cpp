@@ -77,9 +77,10 @@ void logFidelity(const ProjectionResult& d, const PolyMesh& mesh,
 namespace
 {
 // Every step but the patches, on mesh (the whole mesh or a band of it): faces from
-// boundaryEnd on close a band, and the points marked in fixed never move. names renumbers
-// the points and cells of the release messages to the caller's mesh.
-void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
+// boundaryEnd on close a band (-1: none; moved on where the feature capture splits
+// boundary faces), and the points marked in fixed never move. names renumbers the points
+// and cells of the release messages to the caller's mesh.
+void fitPoints(PolyMesh& mesh, label& boundaryEnd, std::vector<char> fixed,
                const NearestSurface& surface, const BoundaryFitterOptions& options,
                PointJournal& templ, const std::function<std::string(const std::string&)>& names,
                BoundaryFitterResult& res)
@@ -127,6 +128,7 @@ void fitPoints(PolyMesh& mesh, label boundaryEnd, std::vector<char> fixed,
         t.reset();
         startStage();
         res.features = captureFeatures(mesh, addr, surface, fixed, options.features, geom);
+        if (boundaryEnd >= 0) boundaryEnd = addr.boundaryEnd;
         info() << "    features: " << res.features.nFeatureEdges << " surface feature edges, "
                << res.features.nCorners << " corners; " << res.features.nCornerPoints
                << " corner points, " << res.features.nEdgePoints << " edge points captured, "
@@ -355,8 +357,15 @@ void polishFitted(PolyMesh& mesh, const NearestSurface& surface,
 } // namespace
 
 BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
-                                 const BoundaryFitterOptions& options, const Dictionary* renameDict)
+                                 const BoundaryFitterOptions& optionsIn,
+                                 const Dictionary* renameDict)
 {
+    BoundaryFitterOptions options = optionsIn;
+    // A split boundary face could not say which half a face zone holds: with such zones
+    // the chains' detours stay.
+    for (const Zone& z : mesh.faceZones)
+        for (label f : z.items)
+            if (f >= mesh.nInternalFaces()) options.features.splitWrappedFaces = false;
     BoundaryFitterResult res;
     Timer total;
     info() << "Boundary fitting: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
@@ -432,8 +441,9 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         std::optional<PointJournal> ownTemplate;
         PointJournal& templ = options.templateJournal ? *options.templateJournal
                                                       : ownTemplate.emplace(mesh.nPoints());
+        label allFaces = -1;
         fitPoints(
-            mesh, -1, std::vector<char>(mesh.nPoints(), 0), surface, options, templ,
+            mesh, allFaces, std::vector<char>(mesh.nPoints(), 0), surface, options, templ,
             [](const std::string& line) { return line; }, res);
         res.nBandCells = mesh.nCells();
         res.merges = res.features.merges;

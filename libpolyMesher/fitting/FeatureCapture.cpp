@@ -609,7 +609,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     co.maxSnapDistance = options.maxSnapDistance;
     // Regions seen by each boundary point (its faces' nearest triangles).
     const label nI = mesh.nInternalFaces();
-    const label nBF = addr.boundaryEnd - nI; // the fitted boundary faces
+    label nBF = addr.boundaryEnd - nI; // the fitted boundary faces
     std::vector<label> faceRegion(nBF, 0), faceTriangle(nBF, noLabel);
     tbb::parallel_for(label(0), nBF,
                       [&](label b)
@@ -667,6 +667,54 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
             // renumbered, the merged points are just no longer used.
             addr.rebuild(mesh);
             geom.build(mesh, addr);
+        }
+    }
+    // After the reflex nodes (which see each node point's faces as the dual made them).
+    if (options.splitWrappedFaces)
+    {
+        // The faces merged at reflex nodes stay whole (the merges are undone by their
+        // vertex lists if the template is kept instead), and those of the patches asked to.
+        std::vector<label> merged;
+        for (const EdgeMerge& m : res.merges)
+            for (const FaceEdit& e : m.after) merged.push_back(e.face);
+        for (std::size_t p = 0; p < options.keepWholePatch.size() && p < mesh.patches.size(); ++p)
+        {
+            if (!options.keepWholePatch[p]) continue;
+            const Patch& patch = mesh.patches[p];
+            for (label f = patch.start; f < std::min(patch.start + patch.size, addr.boundaryEnd);
+                 ++f)
+                merged.push_back(f);
+        }
+        std::sort(merged.begin(), merged.end());
+        const WrappedFaceSplits ws = shortcutWrappedFaces(mesh, addr, fc, mc, merged);
+        res.nSplitFaces = static_cast<label>(ws.splits.size());
+        res.nConcaveWrapped = ws.nConcaveLeft;
+        if (!ws.splits.empty())
+        {
+            const std::vector<label> oldToNew = splitBoundaryFaces(mesh, ws.splits);
+            // Each split face's second half follows it: the fitted boundary grows by as many
+            // (rebuild keeps addr's boundaryEnd).
+            addr.boundaryEnd += res.nSplitFaces;
+            addr.rebuild(mesh);
+            geom.build(mesh, addr);
+            const label newNBF = addr.boundaryEnd - nI;
+            std::vector<label> newRegion(newNBF, 0), newTriangle(newNBF, noLabel);
+            for (label b = 0; b < nBF; ++b)
+            {
+                newRegion[oldToNew[nI + b] - nI] = faceRegion[b];
+                newTriangle[oldToNew[nI + b] - nI] = faceTriangle[b];
+            }
+            // Both halves of a split face lie on other regions than the whole did.
+            for (const FaceSplit& fs : ws.splits)
+                for (label f : {oldToNew[fs.face], oldToNew[fs.face] + 1})
+                {
+                    const NearestHit hit = surface.nearest(geom.faceCentre(f));
+                    newRegion[f - nI] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
+                    newTriangle[f - nI] = hit.triangle;
+                }
+            faceRegion.swap(newRegion);
+            faceTriangle.swap(newTriangle);
+            nBF = newNBF;
         }
     }
     res.nChains = mc.nCapturedCurves;
@@ -910,6 +958,12 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                << " of the local cell size from its place)";
     info() << "; " << res.nReprojected << " of " << nOff
            << " points around them off their surface region put back on it";
+    if (res.nSplitFaces > 0)
+        info() << "; " << res.nSplitFaces << " boundary faces wrapped round a convex curve split "
+               << "along the chain";
+    if (res.nConcaveWrapped > 0)
+        info() << "; " << res.nConcaveWrapped << " chain detours round a face along concave curves "
+               << "left";
     if (mc.nShortCurves > 0)
         info() << "; " << mc.nShortCurves << " curves shorter than the cell size not followed";
     if (res.nReflexNodes > 0)

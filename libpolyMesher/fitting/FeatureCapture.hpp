@@ -70,6 +70,14 @@ struct FeatureCaptureOptions
     // Give the node points where a region is reflex (a concave edge meeting convex ones) a
     // second face in that region, by merging them with a chain neighbour (ReflexNodes).
     bool openReflexNodes = true;
+    // Cut short the chains' detours round boundary faces that wrap round a convex curve,
+    // splitting those faces along their chords (shortcutWrappedFaces).
+    bool splitWrappedFaces = true;
+    // By mesh patch: 1 where no face is split (the patches to get prism layers: a split face's
+    // cell turns the edge, so its centre sits off the stacks on both halves and their top
+    // faces come out non-orthogonal; measured on sBend, layer coverage 93.4 -> 90.6 % and the
+    // average non-orthogonality 3.68 -> 4.02 with its walls split). Empty: split anywhere.
+    std::vector<char> keepWholePatch;
     ReflexNodeOptions reflex;
 };
 
@@ -95,10 +103,13 @@ struct FeatureCaptureResult
     label nReflexNodes = 0;           // node points whose reflex region had one face there
     label nOpenedNodes = 0;           // of them given a second face (by an edge merge)
     std::vector<EdgeMerge> merges;    // those merges, in the mesh's numbering then
+    label nSplitFaces = 0;            // boundary faces split where a chain went round them
+    label nConcaveWrapped = 0;        // such detours along concave curves, left as they are
 };
 
-// Where reflex nodes are opened, the mesh's faces change (points merged away stay, unused)
-// and addr is built again.
+// Where reflex nodes are opened or wrapped faces split, the mesh's faces change (points
+// merged away stay, unused; the split faces' second halves follow them, so the fitted
+// boundary addr.boundaryEnd grows) and addr is built again.
 FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                      const NearestSurface& surface, std::vector<char>& fixed,
                                      const FeatureCaptureOptions& options = {});

@@ -8,6 +8,7 @@
 #include <queue>
 #include <tuple>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "fitting/NearestSurface.hpp"
 
@@ -628,6 +629,136 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
                               [&](label ci) { return followed[ci] && res.chains[ci].empty(); });
     }
     return bestRes;
+}
+
+namespace
+{
+// Whether the corners of face f from `from` round to `to` (both excluded) hold one at
+// least minDistance from the line through the two.
+bool arcLeavesChord(const PolyMesh& mesh, std::span<const label> f, label from, label to,
+                    double minDistance)
+{
+    const Point& a = mesh.points[from];
+    const Vector ab = mesh.points[to] - a;
+    const double l2 = std::max(ab.squaredNorm(), VSMALL);
+    const std::size_t n = f.size();
+    std::size_t k = std::find(f.begin(), f.end(), from) - f.begin();
+    for (k = (k + 1) % n; f[k] != to; k = (k + 1) % n)
+    {
+        const Vector ap = mesh.points[f[k]] - a;
+        if ((ap - (ap.dot(ab) / l2) * ab).norm() >= minDistance) return true;
+    }
+    return false;
+}
+
+// The sum of the curve's turns (radians) at its polyline corners between arc lengths s0
+// and s1.
+double turningAngle(const FeatureCurve& curve, double s0, double s1)
+{
+    double sum = 0.0;
+    for (std::size_t k = 1; k + 1 < curve.points.size(); ++k)
+    {
+        if (curve.arcLength[k] <= s0 || curve.arcLength[k] >= s1) continue;
+        const Vector u = curve.points[k] - curve.points[k - 1];
+        const Vector v = curve.points[k + 1] - curve.points[k];
+        const double nu = u.norm(), nv = v.norm();
+        if (nu <= VSMALL || nv <= VSMALL) continue;
+        sum += std::acos(std::clamp(u.dot(v) / (nu * nv), -1.0, 1.0));
+    }
+    return sum;
+}
+
+// 3 degrees over the chord and a chord either side of it: a circle of 60 chords' radius.
+constexpr double maxStraightTurn = 3.0 * M_PI / 180.0;
+} // namespace
+
+WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressing& addr,
+                                       const FeatureCurves& curves, MeshFeatureChains& mc,
+                                       const std::vector<label>& keepWhole)
+{
+    WrappedFaceSplits out;
+    std::unordered_set<label> splitFaces; // each face is split once
+    for (std::size_t c = 0; c < mc.chains.size(); ++c)
+    {
+        std::vector<label>& chain = mc.chains[c];
+        if (chain.size() < 3) continue;
+        std::vector<label> shortened{chain.front()};
+        std::size_t i = 0;
+        while (i + 1 < chain.size())
+        {
+            // The longest run of the chain along one face's edges from chain[i].
+            std::size_t bestJ = i + 1;
+            label bestFace = noLabel;
+            const label p = chain[i];
+            for (label f : addr.pointBoundaryFaces[p])
+            {
+                if (f >= addr.boundaryEnd ||
+                    std::binary_search(keepWhole.begin(), keepWhole.end(), f))
+                    continue;
+                const auto fv = mesh.face(f);
+                const std::size_t n = fv.size();
+                const std::size_t k = std::find(fv.begin(), fv.end(), p) - fv.begin();
+                for (const std::size_t step : {std::size_t(1), n - 1})
+                {
+                    std::size_t m = 1;
+                    while (i + m < chain.size() && m + 1 < n &&
+                           chain[i + m] == fv[(k + m * step) % n])
+                        ++m;
+                    const std::size_t j = i + m - 1; // last chain point on the face
+                    if (j >= i + 2 && j > bestJ) bestJ = j, bestFace = f;
+                }
+            }
+            if (bestFace != noLabel)
+            {
+                const label q = chain[bestJ];
+                const auto fv = mesh.face(bestFace);
+                const auto around = addr.pointPoints[p];
+                const double chord = (mesh.points[q] - mesh.points[p]).norm();
+                const bool joined = std::find(around.begin(), around.end(), q) != around.end();
+                const bool taken = splitFaces.count(bestFace) > 0;
+                // The chain's side goes round the face away from the curve (the face's edges
+                // may follow the curve itself: no detour).
+                double away = 0.0;
+                for (std::size_t k = i + 1; k < bestJ; ++k)
+                {
+                    double d;
+                    curves.curves[c].nearestParameter(mesh.points[chain[k]], d);
+                    away = std::max(away, d);
+                }
+                // Where the curve turns near the chord (a rim, a fillet), the points cut out
+                // held it: only straight stretches are cut short.
+                const FeatureCurve& curve = curves.curves[c];
+                double d;
+                const double sp = curve.nearestParameter(mesh.points[p], d);
+                const double sq = curve.nearestParameter(mesh.points[q], d);
+                const double turn =
+                    turningAngle(curve, std::min(sp, sq) - chord, std::max(sp, sq) + chord);
+                const bool detour = away >= 0.25 * chord && turn <= maxStraightTurn;
+                // The other side keeps the second half a true polygon.
+                const bool forward = faceNeighbours(fv, p).second == chain[i + 1];
+                const bool flat =
+                    !arcLeavesChord(mesh, fv, forward ? q : p, forward ? p : q, 0.2 * chord);
+                if (!joined && !taken && detour && !flat)
+                {
+                    if (curves.curves[c].concave)
+                    {
+                        ++out.nConcaveLeft;
+                    }
+                    else
+                    {
+                        out.splits.push_back({bestFace, p, q});
+                        splitFaces.insert(bestFace);
+                        shortened.push_back(q);
+                        i = bestJ;
+                        continue;
+                    }
+                }
+            }
+            shortened.push_back(chain[++i]);
+        }
+        chain.swap(shortened);
+    }
+    return out;
 }
 
 std::vector<Point> snapTargets(const PolyMesh& mesh, const FeatureCurve& curve,

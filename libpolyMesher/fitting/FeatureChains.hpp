@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "fitting/MeshAddressing.hpp"
+#include "mesh/MeshEdit.hpp"
 #include "surface/SurfaceIntersections.hpp"
 #include "surface/TriSurface.hpp"
 
@@ -97,6 +98,30 @@ MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& add
                                  const FeatureCurves& curves, const std::vector<double>& size,
                                  const std::vector<unsigned char>& pointRegions,
                                  const FeatureChainOptions& options = {});
+
+// Where a chain goes round a boundary face along its edges (the face wraps round the
+// curve: two of its corners lie near the curve with no edge of it between them, as where
+// the surface's edges lie off the octree's planes), snapping the points in between onto
+// the curve would fold the face and invert its cell. Along the convex curves such a
+// detour is cut short by the face's chord between the two (the chain loses the points
+// in between, which stay on their surface region); the splits to make are returned, in
+// no particular order, and mc's chains are shortened. A chord is taken only where the
+// points cut out lie off the curve (one a quarter of the chord's length from it: along a
+// bend the face's edges may follow the curve itself), along a straight stretch of the curve
+// only (it turns by 3 degrees at most within a chord's length of the chord: a chord across a
+// rim or a fillet would cut the points that hold the curve), the other half of the face stays a
+// true polygon (a corner a fifth of the chord's length from it) and no mesh edge joins the
+// chord's ends already. Along a concave curve
+// the split would leave the cell reflex; those detours stay (nConcaveLeft counts them).
+struct WrappedFaceSplits
+{
+    std::vector<FaceSplit> splits;
+    label nConcaveLeft = 0;
+};
+// keepWhole: faces not to split (ascending; the faces an undoable edit changed).
+WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressing& addr,
+                                       const FeatureCurves& curves, MeshFeatureChains& mc,
+                                       const std::vector<label>& keepWhole = {});
 
 // Positions on the curve for the points of a chain, in its order and strictly
 // increasing along it (ends on the curve's ends).

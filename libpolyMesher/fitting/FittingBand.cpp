@@ -7,6 +7,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/Error.hpp"
 #include "fitting/CellGeometry.hpp"
 
 namespace pm
@@ -322,7 +323,7 @@ void FittingBand::restoreFaces(PolyMesh& full) const
     offsets.reserve(nF + 1);
     vertices.reserve(full.faceVertices.size() + mesh.faceVertices.size());
     offsets.push_back(0);
-    label kept = 0, internal = 0, edge = boundaryEnd, boundary = mesh.nInternalFaces();
+    label kept = 0, internal = 0, edge = boundaryEnd;
     auto fromBand = [&](label bf, bool reversed)
     {
         const label first = bandOffsets[bf], n = bandOffsets[bf + 1] - first;
@@ -330,31 +331,48 @@ void FittingBand::restoreFaces(PolyMesh& full) const
         for (label i = 1; i < n; ++i)
             vertices.push_back(fullPoint[mesh.faceVertices[first + (reversed ? n - i : i)]]);
     };
-    for (label f = 0; f < nF; ++f)
+    for (label f = 0; f < nI; ++f)
     {
-        if (f >= nI)
-        {
-            fromBand(boundary++, false);
-        }
+        const bool o = inBand[full.owner[f]], n = inBand[full.neighbour[f]];
+        if (o && n)
+            fromBand(internal++, false);
+        else if (o || n)
+            fromBand(edge++, !o); // the band turned it to point out of the band
         else
         {
-            const bool o = inBand[full.owner[f]], n = inBand[full.neighbour[f]];
-            if (o && n)
-                fromBand(internal++, false);
-            else if (o || n)
-                fromBand(edge++, !o); // the band turned it to point out of the band
-            else
-            {
-                const label first = full.faceOffsets[kept], last = full.faceOffsets[kept + 1];
-                vertices.insert(vertices.end(), full.faceVertices.begin() + first,
-                                full.faceVertices.begin() + last);
-                ++kept;
-            }
+            const label first = full.faceOffsets[kept], last = full.faceOffsets[kept + 1];
+            vertices.insert(vertices.end(), full.faceVertices.begin() + first,
+                            full.faceVertices.begin() + last);
+            ++kept;
         }
+        offsets.push_back(static_cast<label>(vertices.size()));
+    }
+    // The boundary as the band has it: the feature capture may have split faces (each
+    // second half after its face, in its patch), so owners and patches come from the band.
+    const label bandNI = mesh.nInternalFaces();
+    const label nB = boundaryEnd - bandNI;
+    for (label b = 0; b < nB; ++b)
+    {
+        fromBand(bandNI + b, false);
         offsets.push_back(static_cast<label>(vertices.size()));
     }
     full.faceOffsets.swap(offsets);
     full.faceVertices.swap(vertices);
+    if (nB != nF - nI)
+    {
+        full.owner.resize(nI + nB);
+        for (label b = 0; b < nB; ++b) full.owner[nI + b] = fullCell[mesh.owner[bandNI + b]];
+        for (std::size_t p = 0; p < full.patches.size(); ++p)
+        {
+            full.patches[p].start = mesh.patches[p].start - bandNI + nI;
+            full.patches[p].size = mesh.patches[p].size;
+        }
+        for (const Zone& z : full.faceZones)
+            for (label f : z.items)
+                if (f >= nI)
+                    fatal("FittingBand::restoreFaces: boundary faces were split, but face zone " +
+                          z.name + " holds boundary face " + std::to_string(f));
+    }
 }
 
 std::string FittingBand::fullNumbers(const std::string& message) const

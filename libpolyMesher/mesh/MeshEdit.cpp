@@ -1,6 +1,9 @@
 #include "mesh/MeshEdit.hpp"
 
 #include <algorithm>
+#include <string>
+
+#include "core/Error.hpp"
 
 namespace pm
 {
@@ -103,6 +106,88 @@ mergeEdgePoints(PolyMesh& mesh, std::span<const label> candidateFaces, label kep
     }
     replaceFaces(mesh, after);
     return before;
+}
+
+std::vector<label> splitBoundaryFaces(PolyMesh& mesh, std::vector<FaceSplit> splits)
+{
+    const label nI = mesh.nInternalFaces();
+    const label nF = mesh.nFaces();
+    std::sort(splits.begin(), splits.end(),
+              [](const FaceSplit& x, const FaceSplit& y) { return x.face < y.face; });
+    for (std::size_t i = 0; i < splits.size(); ++i)
+    {
+        const FaceSplit& s = splits[i];
+        const bool bad = s.face < nI || s.face >= nF || (i > 0 && splits[i - 1].face == s.face);
+        const auto f = bad ? std::span<const label>{} : mesh.face(s.face);
+        if (bad || std::find(f.begin(), f.end(), s.a) == f.end() ||
+            std::find(f.begin(), f.end(), s.b) == f.end() || s.a == s.b ||
+            cyclicNeighbours(f, s.a, s.b))
+        {
+            fatal("splitBoundaryFaces: no chord (" + std::to_string(s.a) + ' ' +
+                  std::to_string(s.b) + ") of boundary face " + std::to_string(s.face) +
+                  " to split along");
+        }
+    }
+    std::vector<label> oldToNew(nF);
+    for (label f = 0; f < nI; ++f) oldToNew[f] = f;
+    if (splits.empty())
+    {
+        for (label f = nI; f < nF; ++f) oldToNew[f] = f;
+        return oldToNew;
+    }
+    std::vector<label> offsets(mesh.faceOffsets.begin(), mesh.faceOffsets.begin() + nI + 1);
+    std::vector<label> vertices(mesh.faceVertices.begin(),
+                                mesh.faceVertices.begin() + mesh.faceOffsets[nI]);
+    std::vector<label> owner(mesh.owner.begin(), mesh.owner.begin() + nI);
+    offsets.reserve(nF + splits.size() + 1);
+    vertices.reserve(mesh.faceVertices.size() + 2 * splits.size());
+    owner.reserve(nF + splits.size());
+    // Corners of f from `from` round to `to`, both included.
+    auto arc = [&](std::span<const label> f, label from, label to)
+    {
+        const std::size_t n = f.size();
+        std::size_t k = std::find(f.begin(), f.end(), from) - f.begin();
+        for (;; k = (k + 1) % n)
+        {
+            vertices.push_back(f[k]);
+            if (f[k] == to) break;
+        }
+        offsets.push_back(static_cast<label>(vertices.size()));
+    };
+    std::size_t next = 0;
+    for (label f = nI; f < nF; ++f)
+    {
+        oldToNew[f] = static_cast<label>(owner.size());
+        const auto fv = mesh.face(f);
+        if (next < splits.size() && splits[next].face == f)
+        {
+            arc(fv, splits[next].a, splits[next].b);
+            arc(fv, splits[next].b, splits[next].a);
+            owner.push_back(mesh.owner[f]);
+            owner.push_back(mesh.owner[f]);
+            ++next;
+        }
+        else
+        {
+            vertices.insert(vertices.end(), fv.begin(), fv.end());
+            offsets.push_back(static_cast<label>(vertices.size()));
+            owner.push_back(mesh.owner[f]);
+        }
+    }
+    for (Patch& p : mesh.patches)
+    {
+        const label end = p.start + p.size;
+        const label newStart = p.start < nF ? oldToNew[p.start] : p.start + label(splits.size());
+        const label newEnd = end < nF ? oldToNew[end] : end + label(splits.size());
+        p.start = newStart;
+        p.size = newEnd - newStart;
+    }
+    for (Zone& z : mesh.faceZones)
+        for (label& f : z.items) f = oldToNew[f];
+    mesh.faceOffsets = std::move(offsets);
+    mesh.faceVertices = std::move(vertices);
+    mesh.owner = std::move(owner);
+    return oldToNew;
 }
 
 void replaceFaces(PolyMesh& mesh, const std::vector<FaceEdit>& faces)

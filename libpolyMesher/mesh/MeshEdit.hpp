@@ -1,6 +1,7 @@
 // MeshEdit: topology edits of a PolyMesh that keep every cell a closed polyhedron:
 // merging the two points of an edge (the faces that held both lose a corner, the others
-// take the kept point in place of the removed one), and dropping the points no face
+// take the kept point in place of the removed one), splitting a boundary face in two
+// along a chord (its cell gets a second boundary face), and dropping the points no face
 // uses any more. Each merge returns what it changed, so it can be undone.
 #pragma once
 
@@ -33,6 +34,20 @@ std::pair<label, label> faceNeighbours(std::span<const label> f, label p);
 // used by no face (removeUnusedPoints drops it).
 std::optional<std::vector<FaceEdit>>
 mergeEdgePoints(PolyMesh& mesh, std::span<const label> candidateFaces, label kept, label removed);
+
+// A boundary face cut along the chord between two of its corners that are not next to
+// each other: the face keeps its corners from a round to b, a new face takes those from b
+// round to a (both keep the face's orientation and owner).
+struct FaceSplit
+{
+    label face = noLabel, a = noLabel, b = noLabel;
+};
+
+// Splits the boundary faces listed (each at most once), in one pass: each new face goes
+// right after the face it was cut from, in its patch, and the faces after it move on (the
+// patches' starts and the face zones follow). Returns the new index of every old face.
+// A split that is not a boundary face's chord is a programming error (fatal).
+std::vector<label> splitBoundaryFaces(PolyMesh& mesh, std::vector<FaceSplit> splits);
 
 // Sets the faces listed to the vertex lists given, in one pass over the face arrays.
 void replaceFaces(PolyMesh& mesh, const std::vector<FaceEdit>& faces);

@@ -241,6 +241,11 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         {
             fitOptions.orthogonaliser.boundaryEdgeWeight = layeredBoundaryEdgeWeight;
             fitOptions.polish = false; // the layers polish the mesh they make
+            // The faces of the patches to get layers stay whole (FeatureCaptureOptions).
+            const BoundaryLayerSettings toLayer =
+                readBoundaryLayerSettings(*layerDict, mesh.patches);
+            for (const PatchLayerSettings& p : toLayer.patches)
+                fitOptions.features.keepWholePatch.push_back(p.nLayers > 0);
         }
         const SearchNearest nearest(search);
         // The morphed template passes every check; the fitted mesh must too, or the

@@ -233,14 +233,12 @@ TEST(FeatureCaptureWorkflow, CutCubeIsValidOnTheSurfaceAndThreadIndependent)
 }
 
 // What is met today: all 21 curves have chains, the 8 box corners and the node (0 0 0) are mesh
-// points (the corner (-1 -1 1) and that node were not before the last moves below), and at most
-// At most 1.5 % of the samples along the convex curves are not on mesh edges (10 of 702; 18
-// before the reflex nodes were opened, 34 before the points still held back moved one at a time
-// at the end of the capture, 61 before the chain points slid along their curves): the gaps are
-// next to the node (0 0 1), where a concave curve meets two convex ones and the node point keeps
-// its single face of the top (the merge that would give it a second is refused: an internal
-// triangle holds the edge), next to the box corner (-1 -1 1), where the chain point after the
-// corner towards (0 -1 1) would invert its cells, and on two curves of the box's x = 1 face.
+// points, and at most 3 of the 702 samples along the convex curves are off mesh edges (0
+// measured; 10 before the boundary faces that wrap round a convex curve were split along the
+// chain, 18 before the reflex nodes were opened, 34 before the points still held back moved
+// one at a time at the end of the capture, 61 before the chain points slid along their curves).
+// The gaps were next to the node (0 0 1), next to the box corner (-1 -1 1) and on two curves of
+// the box's x = 1 face, each where the chain went round a face that wraps round the edge.
 TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -252,7 +250,7 @@ TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
         coverage(one.caseDir, sharedDir / "cases" / "cutCubeOctree" / "geom1.stl", 1e-3);
     EXPECT_EQ(cc.nConvex, 18);
     EXPECT_EQ(cc.nConcave, 3);
-    EXPECT_LE(cc.uncoveredConvex, 0.015 * 39 * cc.nConvex);
+    EXPECT_LE(cc.uncoveredConvex, 3);
     // Of the three nodes where a concave curve meets convex ones, (1 0 0) and (0 -1 0).
     EXPECT_NE(one.log.find("3 nodes where a region is reflex had one face of it, 2 of them given "
                            "a second"),
@@ -265,7 +263,8 @@ TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
 
 // The concave edges: with the template's cells in the solid's corner peeled
 // (workflow/ConcaveCornerPeel) and the reflex nodes at their far ends opened, at most one
-// in twenty of their samples is off mesh edges (4 of 117 missed, next to their ends; 11 before
+// in twenty of their samples is off mesh edges (3 of 117 missed, on the curve from (0 0 0) to
+// (1 0 0); 4 before the faces wrapped round convex curves were split, 11 before
 // the reflex nodes were opened, 20 before the held-back points moved one at a time, 91 before
 // that peel, and 28 with the small-face turn priced along concave curves too).
 TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
@@ -279,11 +278,11 @@ TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
     EXPECT_LE(cc.uncoveredConcave, 0.05 * 39 * cc.nConcave);
 }
 
-// Issue 6's bar (every sharp edge followed). Not met yet (see the two tests above): at (0 0 1)
-// the node point still has one face of the top, which spans 270 degrees there (every boundary
-// point of the dual joins three faces; fitting/ReflexNodes gives the node point a fourth by
-// merging it with its chain neighbour, refused there because an internal triangle holds that
-// edge), and the box corner (-1 -1 1) keeps a gap of its own.
+// Issue 6's bar (every sharp edge followed). Not met yet: the convex curves are (see above),
+// but 3 of the 117 concave samples are off mesh edges, on the concave curve from (0 0 0) to
+// (1 0 0); at (0 0 1) the node point's single face of the top
+// spans 270 degrees (fitting/ReflexNodes' merge is refused there: an internal triangle holds
+// that edge).
 TEST(FeatureCaptureWorkflow, DISABLED_CutCubeEveryEdgeIsFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -359,12 +358,13 @@ TEST(FeatureCaptureWorkflow, BoxWithHolesEveryEdgeIsFollowedByMeshEdges)
 
 namespace
 {
-// A unit box moved by offset (off the octree's planes), each side n x n quads, as an ASCII
-// STL; with jitter > 0 every triangle has its own three corners, each moved by up to jitter
-// per coordinate (a CAD export that writes its faces apart: no vertex is shared, every edge
-// is open).
-std::string boxStl(int n, double jitter, double offset = 0.0123)
+// A unit box turned by degrees about the vertical axis through its centre and moved by
+// offset (off the octree's planes), each side n x n quads, as an ASCII STL; with jitter > 0
+// every triangle has its own three corners, each moved by up to jitter per coordinate (a CAD
+// export that writes its faces apart: no vertex is shared, every edge is open).
+std::string boxStl(int n, double jitter, double offset = 0.0123, double degrees = 0.0)
 {
+    const double turn = degrees * M_PI / 180.0, c = std::cos(turn), s = std::sin(turn);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-jitter, jitter);
     std::ostringstream out;
@@ -372,6 +372,9 @@ std::string boxStl(int n, double jitter, double offset = 0.0123)
     out << "solid box\n";
     auto corner = [&](std::array<double, 3> p)
     {
+        const double x = p[0] - 0.5, y = p[1] - 0.5;
+        p[0] = 0.5 + c * x - s * y;
+        p[1] = 0.5 + s * x + c * y;
         for (double& x : p) x += offset + (jitter > 0.0 ? u(rng) : 0.0);
         out << "      vertex " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
     };
@@ -451,4 +454,43 @@ TEST(FeatureCaptureWorkflow, UnweldedBoxIsWeldedAndMeshedAsTheWholeOne)
     std::cout << "    box: uncovered samples " << cw.uncoveredConvex << " whole, "
               << ca.uncoveredConvex << " welded (of 39 per curve)\n";
     expectOpenFoamMeshOk(apart.caseDir);
+}
+
+// Issue 6 on a box whose edges lie off the octree's planes (moved, and turned about the
+// vertical): boundary faces of the dual then wrap round its edges, two of their corners near
+// the edge with no face edge between them, and the chain went round such a face; snapping
+// its points folded the face (on the moved box 9 points gave up and 27 of 468 samples were
+// off mesh edges). Those faces are split along their chords: every edge followed, nothing
+// gives up, the same bytes with one and two threads.
+TEST(FeatureCaptureWorkflow, BoxOffTheOctreePlanesHasEveryEdgeFollowed)
+{
+    for (const double degrees : {0.0, 17.0})
+    {
+        const std::string name = "offPlaneBox" + std::to_string(int(degrees));
+        auto mesh = [&](const std::string& tag, int nThreads)
+        {
+            const fs::path c = scratchDir(name + tag);
+            std::ofstream(c / "box.stl") << boxStl(5, 0.0, 0.0123, degrees);
+            std::ofstream(c / "system" / "meshDict")
+                << "FoamFile\n{\n    version 2.0;\n    format ascii;\n"
+                   "    class dictionary;\n    object meshDict;\n}\n"
+                   "surfaceFile \"box.stl\";\nmaxCellSize 0.1;\n";
+            return runPolyMesher(c, nThreads);
+        };
+        const Meshed m = mesh("", 2), serial = mesh("serial", 1);
+        ASSERT_EQ(m.status, 0) << m.log;
+        ASSERT_EQ(serial.status, 0) << serial.log;
+        EXPECT_NE(m.log.find("8 nodes and 12 curves found on the mesh"), std::string::npos)
+            << m.log;
+        EXPECT_NE(m.log.find(", 0 gave up"), std::string::npos) << m.log;
+        EXPECT_NE(m.log.find("boundary faces wrapped round a convex curve split"),
+                  std::string::npos)
+            << m.log;
+        EXPECT_LT(m.fidelityMax, 0.05);
+        const CurveCoverage cc = coverage(m.caseDir, m.caseDir / "box.stl", 1e-3);
+        EXPECT_EQ(cc.nConvex, 12);
+        EXPECT_EQ(cc.uncoveredConvex, 0) << degrees << " degrees";
+        EXPECT_EQ(polyMeshBytes(m.caseDir), polyMeshBytes(serial.caseDir));
+        expectOpenFoamMeshOk(m.caseDir);
+    }
 }

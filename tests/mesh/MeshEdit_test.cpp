@@ -1,12 +1,14 @@
 // Edge merges and point removal on small hex blocks: a merge leaves every cell closed
 // (each of its edges in exactly two of its faces, its face area vectors summing to zero),
-// is refused where it would not, and the edits undo to the identical mesh.
+// is refused where it would not, and the edits undo to the identical mesh; a boundary face
+// split along a chord keeps its cell closed and its patch in one piece.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <map>
 
 #include "MeshTestUtils.hpp"
+#include "core/Error.hpp"
 #include "mesh/MeshBuilders.hpp"
 #include "mesh/MeshEdit.hpp"
 
@@ -132,5 +134,52 @@ TEST(MeshEdit, UnusedPointsAreDroppedAndPutBack)
     reinsertPoints(m, r);
     EXPECT_EQ(m.points[removed], gone);
     EXPECT_EQ(test::meshDifference(m, merged), "");
+}
+} // namespace pm
+
+namespace pm
+{
+// A boundary quad split along its diagonal: two triangles, both boundary faces of the same
+// cell, the second right after the first in the same patch; the later patches move on by one
+// and the cell stays closed.
+TEST(MeshEdit, SplitBoundaryFaceGoesIntoItsPatchAfterIt)
+{
+    PolyMesh m = makeBoxMesh(2, 2, 2);
+    const label nF = m.nFaces();
+    const Patch yMin = m.patches[2];
+    const label f = yMin.start + 1; // a face of patch yMin
+    const auto fv = m.face(f);
+    const std::vector<label> corners(fv.begin(), fv.end());
+    const label cell = m.owner[f];
+    const std::vector<Patch> before = m.patches;
+    const std::vector<label> oldToNew = splitBoundaryFaces(m, {{f, corners[0], corners[2]}});
+    ASSERT_EQ(m.nFaces(), nF + 1);
+    EXPECT_EQ(oldToNew[f], f);
+    EXPECT_EQ(oldToNew[f + 1], f + 2);
+    EXPECT_EQ(m.faceSize(f), 3);
+    EXPECT_EQ(m.faceSize(f + 1), 3);
+    EXPECT_EQ(m.owner[f], cell);
+    EXPECT_EQ(m.owner[f + 1], cell);
+    // The two halves keep the quad's orientation: their area vectors add up to its own.
+    const auto first = m.face(f), second = m.face(f + 1);
+    EXPECT_EQ(std::vector<label>(first.begin(), first.end()),
+              (std::vector<label>{corners[0], corners[1], corners[2]}));
+    EXPECT_EQ(std::vector<label>(second.begin(), second.end()),
+              (std::vector<label>{corners[2], corners[3], corners[0]}));
+    for (std::size_t p = 0; p < m.patches.size(); ++p)
+    {
+        EXPECT_EQ(m.patches[p].size, before[p].size + (p == 2 ? 1 : 0)) << p;
+        EXPECT_EQ(m.patches[p].start, before[p].start + (p > 2 ? 1 : 0)) << p;
+    }
+    EXPECT_EQ(openCell(m), "");
+}
+
+TEST(MeshEdit, SplitAlongAFaceEdgeIsRefused)
+{
+    PolyMesh m = makeBoxMesh(1, 1, 1);
+    const label f = m.nInternalFaces();
+    const auto fv = m.face(f);
+    const label a = fv[0], b = fv[1];
+    EXPECT_THROW(splitBoundaryFaces(m, {{f, a, b}}), FatalError);
 }
 } // namespace pm
