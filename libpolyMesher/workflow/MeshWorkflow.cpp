@@ -113,8 +113,8 @@ struct MorphedTemplate
                                  boundaryVertices.end());
         mesh.owner.resize(nInternalFaces);
         mesh.owner.insert(mesh.owner.end(), boundaryOwner.begin(), boundaryOwner.end());
-        mesh.patches = std::move(patches);
-        mesh.faceZones = std::move(faceZones);
+        mesh.patches = patches; // copies: the fitting may be tried again from here
+        mesh.faceZones = faceZones;
     }
 };
 
@@ -256,8 +256,25 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         MorphedTemplate morphed(mesh);
         fitOptions.templateJournal = &morphed.points;
         const Dictionary* renameDict = meshDict.findDict("renameBoundary");
-        const BoundaryFitterResult fitResult = fitBoundary(mesh, nearest, fitOptions, renameDict);
+        BoundaryFitterResult fitResult = fitBoundary(mesh, nearest, fitOptions, renameDict);
         MeshVerdict fitted = meshVerdict(mesh);
+        if (!fitted.ok() && fitResult.features.nSplitFaces > 0)
+        {
+            // The split faces' cells turn the edge with two boundary faces; on a dirty surface
+            // the fitting may not make them valid. The fitting without those splits first,
+            // then the template.
+            std::string failed;
+            for (const auto& c : fitted.failedChecks) failed += " " + c;
+            warning("boundary fitting left a mesh that fails checkMesh (" + failed.substr(1) +
+                    "; max skewness " + std::to_string(fitted.maxSkewness) + ") with " +
+                    std::to_string(fitResult.features.nSplitFaces) +
+                    " boundary faces split along feature chains: fitting again without splits");
+            morphed.restore(mesh, fitResult);
+            morphed.points = PointJournal(mesh.nPoints());
+            fitOptions.features.splitWrappedFaces = false;
+            fitResult = fitBoundary(mesh, nearest, fitOptions, renameDict);
+            fitted = meshVerdict(mesh);
+        }
         if (!fitted.ok())
         {
             std::string failed;
