@@ -394,6 +394,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     if (band)
     {
         band->releaseFaces(mesh);
+        band->releasePoints(mesh);
         {
             PointJournal templ(band->mesh.nPoints());
             fitPoints(
@@ -401,7 +402,7 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
                 [&](const std::string& line) { return band->fullNumbers(line); }, res);
             res.nBandCells = band->mesh.nCells();
             for (label& p : res.heldPoints) p = band->fullPoint[p];
-            band->scatterPoints(mesh);
+            band->restorePoints(mesh);
             if (options.templateJournal)
             {
                 for (std::size_t i = 0; i < templ.points.size(); ++i)

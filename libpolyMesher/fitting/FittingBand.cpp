@@ -275,10 +275,38 @@ std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth, double m
     return band;
 }
 
-void FittingBand::scatterPoints(PolyMesh& full) const
+void FittingBand::releasePoints(PolyMesh& full) const
 {
-    tbb::parallel_for(std::size_t(0), fullPoint.size(),
-                      [&](std::size_t i) { full.points[fullPoint[i]] = mesh.points[i]; });
+    // In place, in point order: a kept point never moves forward (fullPoint is ascending).
+    const label nP = full.nPoints();
+    label kept = 0;
+    std::size_t next = 0; // into fullPoint
+    for (label p = 0; p < nP; ++p)
+    {
+        if (next < fullPoint.size() && fullPoint[next] == p)
+        {
+            ++next;
+            continue;
+        }
+        full.points[kept++] = full.points[p];
+    }
+    full.points.resize(kept);
+    full.points.shrink_to_fit();
+}
+
+void FittingBand::restorePoints(PolyMesh& full) const
+{
+    const std::size_t nP = full.points.size() + fullPoint.size();
+    std::vector<Point> points(nP);
+    std::size_t next = 0, outside = 0;
+    for (std::size_t p = 0; p < nP; ++p)
+    {
+        if (next < fullPoint.size() && std::size_t(fullPoint[next]) == p)
+            points[p] = mesh.points[next++];
+        else
+            points[p] = full.points[outside++];
+    }
+    full.points.swap(points);
 }
 
 namespace

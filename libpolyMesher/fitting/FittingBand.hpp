@@ -32,8 +32,12 @@ struct FittingBand
     int depth = 0;
 
     static constexpr const char* bandPatchName = "fittingBandEdge";
-    // The band's points written back to the full mesh.
-    void scatterPoints(PolyMesh& full) const;
+    // While the band is fitted the full mesh need not hold the band's points either (its
+    // points were a fifth of the fitting's peak on the saw): releasePoints keeps only the
+    // points outside the band, in point order; restorePoints puts the band's points, as
+    // the band has them now, back between them.
+    void releasePoints(PolyMesh& full) const;
+    void restorePoints(PolyMesh& full) const;
     // While the band is fitted the full mesh need not hold the band's faces too (they were
     // a sixth of the peak on a sphere in a large box): releaseFaces keeps only the faces
     // between cells outside the band, restoreFaces puts the others back from the band, in

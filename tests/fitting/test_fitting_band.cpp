@@ -155,12 +155,16 @@ TEST(FittingBand, HoldsTheCellsOfMovablePointsAndOneRingAroundThem)
         EXPECT_EQ(split.faceVertices, m.faceVertices);
     }
 
-    // Writing the band back puts moved points where the band has them.
+    // The full mesh gives up the band's points while the band is fitted; putting them back
+    // puts moved points where the band has them and the others where they were.
     PolyMesh full = m;
     FittingBand moved = *band;
+    moved.releasePoints(full);
+    EXPECT_EQ(full.points.size(), m.points.size() - moved.fullPoint.size());
     for (std::size_t i = 0; i < moved.fullPoint.size(); ++i)
         if (!moved.frozen[i]) moved.mesh.points[i] += Vector(0.001, 0.0, 0.0);
-    moved.scatterPoints(full);
+    moved.restorePoints(full);
+    ASSERT_EQ(full.points.size(), m.points.size());
     for (label p = 0; p < m.nPoints(); ++p)
     {
         const bool shifted = d[p] <= depth;
