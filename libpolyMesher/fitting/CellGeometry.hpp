@@ -55,7 +55,15 @@ struct PointJournal
     std::vector<label> points;
     std::vector<Point> start;
 
-    explicit PointJournal(label nPoints) : recorded(nPoints, 0) {}
+    // No point is recorded twice, so nPoints entries are the most a journal can hold:
+    // reserved at once, growing never copies the entries (the copies of the projection's
+    // journals, old and new buffer at once, were peaks of the fitting on the saw), and
+    // the pages of entries not written are never touched.
+    explicit PointJournal(label nPoints) : recorded(nPoints, 0)
+    {
+        points.reserve(nPoints);
+        start.reserve(nPoints);
+    }
     void record(label p, const Point& x)
     {
         if (recorded[p]) return;

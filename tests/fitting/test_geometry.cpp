@@ -150,3 +150,26 @@ TEST(MeshAddressing, PointNeighboursStoredNearTheBoundaryOrComputed)
         EXPECT_EQ(std::vector<label>(row.begin(), row.end()), full[p]) << "point " << p;
     }
 }
+
+// A journal never holds a point twice: room for every point is taken at once, so the
+// entries are never copied as it fills (the old and new buffer at once were a peak).
+TEST(PointJournal, FillsWithoutMovingItsEntries)
+{
+    const label n = 1000;
+    PointJournal j(n);
+    const Point* start = j.start.data();
+    const label* points = j.points.data();
+    for (label p = n - 1; p >= 0; --p)
+    {
+        j.record(p, Point(p, 0.0, 0.0));
+        j.record(p, Point(-1.0, 0.0, 0.0)); // the first position stays
+    }
+    ASSERT_EQ(j.points.size(), std::size_t(n));
+    EXPECT_EQ(j.start.data(), start);
+    EXPECT_EQ(j.points.data(), points);
+    EXPECT_EQ(j.points.front(), n - 1);
+    EXPECT_EQ(j.start.front(), Point(n - 1, 0.0, 0.0));
+    std::vector<Point> positions(n, Point::Zero());
+    j.restore(positions);
+    for (label p = 0; p < n; ++p) EXPECT_EQ(positions[p], Point(p, 0.0, 0.0));
+}
