@@ -285,6 +285,9 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
             std::lower_bound(movable.begin(), movable.end(), addr.boundaryPoints[i]) -
             movable.begin());
     const std::vector<LayerLinks> links = layerLinks(addr, fixed, layers, layerOf, movable);
+    // The steps need the slots only (movable and links), not the layers' points.
+    std::vector<std::vector<label>>().swap(layers);
+    std::vector<signed char>().swap(layerOf);
     std::vector<Point> trial;
     // The guard's reference: where the points a step moves were when it started (a journal
     // of those points, not a copy of every point).
@@ -333,7 +336,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                               trial[boundarySlot[i]] =
                                   mesh.points[p] + frac * (hit.point - mesh.points[p]);
                           });
-        if (!layers.empty()) carryDisplacement(mesh, links, movable, trial);
+        if (!links.empty()) carryDisplacement(mesh, links, movable, trial);
         moveSafely(mesh, addr, movable, trial, options.safe, geom);
         // Not held while the smoother makes its own trial positions.
         std::vector<Point>().swap(trial);

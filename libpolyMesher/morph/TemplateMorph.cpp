@@ -71,6 +71,10 @@ PolyMesh dualAndMorph(const TetMesh& tm, const PolyDualOptions& dualOptions,
         info() << "    morph round " << round << ": " << bad.size()
                << " cells with a bad or several boundary faces peeled, morphing again\n";
     }
+    // The morph copied every point of the dual and dropped the unused ones after: without
+    // the dual, the room of those goes too (a fifth of the points on the saw), before the
+    // fitting's arrays are taken.
+    result.points.shrink_to_fit();
     s.seconds = timer.seconds();
     if (stats) *stats = std::move(s);
     return result;

@@ -93,6 +93,10 @@ TEST(TemplateMorph, BccBlockEdgesAreChamferedAndEveryCellHasOneBoundaryFace)
     EXPECT_LE(stats.links.nPeeled, 12 * n);
     EXPECT_EQ(stats.links.nTooFew, 0);
     EXPECT_LT(stats.morph.maxWarpAngle, 60.0);
+    // The morph drops the points its merged faces no longer use (the edge points): the
+    // result keeps no room for them.
+    EXPECT_GT(stats.morph.nRemovedPoints, 0);
+    EXPECT_EQ(m.points.capacity(), m.points.size());
 }
 
 TEST(TemplateMorph, StairSteppedBlockWithConcaveEdgesAndASlot)
