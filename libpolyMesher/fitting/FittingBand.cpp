@@ -319,38 +319,56 @@ std::vector<char> cellsIn(const std::vector<label>& cells, label nCells)
 }
 } // namespace
 
-void FittingBand::releaseFaces(PolyMesh& full) const
+void FittingBand::releaseFaces(PolyMesh& full)
 {
     const std::vector<char> inBand = cellsIn(fullCell, nFullCells);
     const label nI = full.nInternalFaces();
+    releasedNFaces = full.nFaces();
+    releasedNInternalFaces = nI;
+    releasedOrigin.resize(nI);
+    releasedOuterCell.clear();
     // In place, in face order: a kept face never moves forward.
     label nKept = 0;
     std::size_t o = 0;
     for (label f = 0; f < nI; ++f)
     {
-        if (inBand[full.owner[f]] || inBand[full.neighbour[f]]) continue;
+        const label own = full.owner[f], nei = full.neighbour[f];
+        if (inBand[own] || inBand[nei])
+        {
+            releasedOrigin[f] = !inBand[nei]   ? closingFaceOwned
+                                : !inBand[own] ? closingFaceNeighboured
+                                               : bandFace;
+            if (releasedOrigin[f] != bandFace) releasedOuterCell.push_back(inBand[own] ? nei : own);
+            continue;
+        }
+        releasedOrigin[f] = outsideFace;
         const label first = full.faceOffsets[f], last = full.faceOffsets[f + 1];
         for (label k = first; k < last; ++k) full.faceVertices[o++] = full.faceVertices[k];
+        full.owner[nKept] = own;
+        full.neighbour[nKept] = nei;
         full.faceOffsets[++nKept] = static_cast<label>(o);
     }
     full.faceOffsets.resize(nKept + 1);
     full.faceOffsets.shrink_to_fit();
     full.faceVertices.resize(o);
     full.faceVertices.shrink_to_fit();
+    full.owner.resize(nKept);
+    full.owner.shrink_to_fit();
+    full.neighbour.resize(nKept);
+    full.neighbour.shrink_to_fit();
 }
 
 void FittingBand::restoreFaces(PolyMesh& full) const
 {
-    const std::vector<char> inBand = cellsIn(fullCell, nFullCells);
-    const label nI = full.nInternalFaces();
-    const label nF = full.nFaces();
+    const label nI = releasedNInternalFaces;
+    const label nF = releasedNFaces;
     const std::vector<label>& bandOffsets = mesh.faceOffsets;
-    std::vector<label> offsets;
-    std::vector<label> vertices;
+    std::vector<label> offsets, vertices, owner(nF), neighbour(nI);
     offsets.reserve(nF + 1);
     vertices.reserve(full.faceVertices.size() + mesh.faceVertices.size());
     offsets.push_back(0);
     label kept = 0, internal = 0, edge = boundaryEnd, boundary = mesh.nInternalFaces();
+    std::size_t outer = 0;
     auto fromBand = [&](label bf, bool reversed)
     {
         const label first = bandOffsets[bf], n = bandOffsets[bf + 1] - first;
@@ -362,27 +380,45 @@ void FittingBand::restoreFaces(PolyMesh& full) const
     {
         if (f >= nI)
         {
+            owner[f] = fullCell[mesh.owner[boundary]];
             fromBand(boundary++, false);
+        }
+        else if (releasedOrigin[f] == bandFace)
+        {
+            owner[f] = fullCell[mesh.owner[internal]];
+            neighbour[f] = fullCell[mesh.neighbour[internal]];
+            fromBand(internal++, false);
+        }
+        else if (releasedOrigin[f] == outsideFace)
+        {
+            owner[f] = full.owner[kept];
+            neighbour[f] = full.neighbour[kept];
+            const label first = full.faceOffsets[kept], last = full.faceOffsets[kept + 1];
+            vertices.insert(vertices.end(), full.faceVertices.begin() + first,
+                            full.faceVertices.begin() + last);
+            ++kept;
         }
         else
         {
-            const bool o = inBand[full.owner[f]], n = inBand[full.neighbour[f]];
-            if (o && n)
-                fromBand(internal++, false);
-            else if (o || n)
-                fromBand(edge++, !o); // the band turned it to point out of the band
-            else
-            {
-                const label first = full.faceOffsets[kept], last = full.faceOffsets[kept + 1];
-                vertices.insert(vertices.end(), full.faceVertices.begin() + first,
-                                full.faceVertices.begin() + last);
-                ++kept;
-            }
+            // The band turned a closing face to point out of the band.
+            const bool owned = releasedOrigin[f] == closingFaceOwned;
+            const label bandCell = fullCell[mesh.owner[edge]];
+            owner[f] = owned ? bandCell : releasedOuterCell[outer];
+            neighbour[f] = owned ? releasedOuterCell[outer] : bandCell;
+            ++outer;
+            fromBand(edge++, !owned);
         }
         offsets.push_back(static_cast<label>(vertices.size()));
     }
+    if (internal != mesh.nInternalFaces() || boundary != boundaryEnd || edge != mesh.nFaces())
+    {
+        throw std::logic_error("FittingBand::restoreFaces: the band's faces do not match the "
+                               "faces released from the full mesh");
+    }
     full.faceOffsets.swap(offsets);
     full.faceVertices.swap(vertices);
+    full.owner.swap(owner);
+    full.neighbour.swap(neighbour);
 }
 
 std::string FittingBand::fullNumbers(const std::string& message) const

@@ -31,6 +31,20 @@ struct FittingBand
     label nFullCells = 0;
     int depth = 0;
 
+    // Kept by releaseFaces for restoreFaces: for each internal face of the full mesh where
+    // it comes back from (FaceOrigin), the outside cell of each closing face, in face order,
+    // and the full mesh's face counts.
+    enum FaceOrigin : unsigned char
+    {
+        bandFace,
+        closingFaceOwned,       // the band cell is the full mesh's owner
+        closingFaceNeighboured, // the band cell is its neighbour; the band turned the face
+        outsideFace
+    };
+    std::vector<FaceOrigin> releasedOrigin;
+    std::vector<label> releasedOuterCell;
+    label releasedNFaces = 0, releasedNInternalFaces = 0;
+
     static constexpr const char* bandPatchName = "fittingBandEdge";
     // While the band is fitted the full mesh need not hold the band's points either (its
     // points were a fifth of the fitting's peak on the saw): releasePoints keeps only the
@@ -40,9 +54,10 @@ struct FittingBand
     void restorePoints(PolyMesh& full) const;
     // While the band is fitted the full mesh need not hold the band's faces too (they were
     // a sixth of the peak on a sphere in a large box): releaseFaces keeps only the faces
-    // between cells outside the band, restoreFaces puts the others back from the band, in
-    // their places and orientation. Owner, neighbour and patches stay as they are.
-    void releaseFaces(PolyMesh& full) const;
+    // between cells outside the band, with their owners and neighbours (those of the others
+    // were 3 % of the saw's peak); restoreFaces puts the others back from the band, in their
+    // places and orientation. The patches stay as they are.
+    void releaseFaces(PolyMesh& full);
     void restoreFaces(PolyMesh& full) const;
     // "point N" and "cell N" in a message about the band renumbered to the full mesh.
     std::string fullNumbers(const std::string& message) const;

@@ -148,11 +148,17 @@ TEST(FittingBand, HoldsTheCellsOfMovablePointsAndOneRingAroundThem)
     // The full mesh can give up the band's faces while the band is fitted, and get them back.
     {
         PolyMesh split = m;
-        band->releaseFaces(split);
+        FittingBand released = *band;
+        released.releaseFaces(split);
         EXPECT_LT(split.faceVertices.size(), m.faceVertices.size());
-        band->restoreFaces(split);
+        EXPECT_LT(split.owner.size(), m.owner.size());
+        EXPECT_LT(split.neighbour.size(), m.neighbour.size());
+        EXPECT_EQ(split.owner.size(), split.neighbour.size()); // internal faces outside only
+        released.restoreFaces(split);
         EXPECT_EQ(split.faceOffsets, m.faceOffsets);
         EXPECT_EQ(split.faceVertices, m.faceVertices);
+        EXPECT_EQ(split.owner, m.owner);
+        EXPECT_EQ(split.neighbour, m.neighbour);
     }
 
     // The full mesh gives up the band's points while the band is fitted; putting them back
