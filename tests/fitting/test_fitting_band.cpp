@@ -148,19 +148,29 @@ TEST(FittingBand, HoldsTheCellsOfMovablePointsAndOneRingAroundThem)
     // The full mesh can give up the band's faces while the band is fitted, and get them back.
     {
         PolyMesh split = m;
-        band->releaseFaces(split);
+        FittingBand released = *band;
+        released.releaseFaces(split);
         EXPECT_LT(split.faceVertices.size(), m.faceVertices.size());
-        band->restoreFaces(split);
+        EXPECT_LT(split.owner.size(), m.owner.size());
+        EXPECT_LT(split.neighbour.size(), m.neighbour.size());
+        EXPECT_EQ(split.owner.size(), split.neighbour.size()); // internal faces outside only
+        released.restoreFaces(split);
         EXPECT_EQ(split.faceOffsets, m.faceOffsets);
         EXPECT_EQ(split.faceVertices, m.faceVertices);
+        EXPECT_EQ(split.owner, m.owner);
+        EXPECT_EQ(split.neighbour, m.neighbour);
     }
 
-    // Writing the band back puts moved points where the band has them.
+    // The full mesh gives up the band's points while the band is fitted; putting them back
+    // puts moved points where the band has them and the others where they were.
     PolyMesh full = m;
     FittingBand moved = *band;
+    moved.releasePoints(full);
+    EXPECT_EQ(full.points.size(), m.points.size() - moved.fullPoint.size());
     for (std::size_t i = 0; i < moved.fullPoint.size(); ++i)
         if (!moved.frozen[i]) moved.mesh.points[i] += Vector(0.001, 0.0, 0.0);
-    moved.scatterPoints(full);
+    moved.restorePoints(full);
+    ASSERT_EQ(full.points.size(), m.points.size());
     for (label p = 0; p < m.nPoints(); ++p)
     {
         const bool shifted = d[p] <= depth;
