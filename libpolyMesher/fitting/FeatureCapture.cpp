@@ -686,7 +686,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                 merged.push_back(f);
         }
         std::sort(merged.begin(), merged.end());
-        const WrappedFaceSplits ws = shortcutWrappedFaces(mesh, addr, fc, mc, merged);
+        const WrappedFaceSplits ws =
+            shortcutWrappedFaces(mesh, addr, fc, mc, merged, firstCrossingCurve);
         res.nSplitFaces = static_cast<label>(ws.splits.size());
         res.nConcaveWrapped = ws.nConcaveLeft;
         if (!ws.splits.empty())

@@ -674,11 +674,11 @@ constexpr double maxStraightTurn = 3.0 * M_PI / 180.0;
 
 WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                        const FeatureCurves& curves, MeshFeatureChains& mc,
-                                       const std::vector<label>& keepWhole)
+                                       const std::vector<label>& keepWhole, std::size_t nCurves)
 {
     WrappedFaceSplits out;
     std::unordered_set<label> splitFaces; // each face is split once
-    for (std::size_t c = 0; c < mc.chains.size(); ++c)
+    for (std::size_t c = 0; c < std::min(nCurves, mc.chains.size()); ++c)
     {
         std::vector<label>& chain = mc.chains[c];
         if (chain.size() < 3) continue;

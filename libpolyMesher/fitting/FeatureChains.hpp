@@ -118,10 +118,13 @@ struct WrappedFaceSplits
     std::vector<FaceSplit> splits;
     label nConcaveLeft = 0;
 };
-// keepWhole: faces not to split (ascending; the faces an undoable edit changed).
+// keepWhole: faces not to split (ascending; the faces an undoable edit changed). Only the
+// chains of curves [0, nCurves) are cut short (the crossing curves that follow them keep their
+// detours: on a box through the far field's side, 7 -> 10 of 156 samples of the crossing went
+// off mesh edges with them cut short).
 WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressing& addr,
                                        const FeatureCurves& curves, MeshFeatureChains& mc,
-                                       const std::vector<label>& keepWhole = {});
+                                       const std::vector<label>& keepWhole, std::size_t nCurves);
 
 // Positions on the curve for the points of a chain, in its order and strictly
 // increasing along it (ends on the curve's ends).
