@@ -611,13 +611,14 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     const label nI = mesh.nInternalFaces();
     label nBF = addr.boundaryEnd - nI; // the fitted boundary faces
     std::vector<label> faceRegion(nBF, 0), faceTriangle(nBF, noLabel);
-    tbb::parallel_for(label(0), nBF,
-                      [&](label b)
-                      {
-                          const NearestHit hit = surface.nearest(geom.faceCentre(nI + b));
-                          faceRegion[b] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
-                          faceTriangle[b] = hit.triangle;
-                      });
+    // Boundary face f's region and triangle, from the triangle nearest to its centre.
+    auto nearestToFace = [&](label f)
+    {
+        const NearestHit hit = surface.nearest(geom.faceCentre(f));
+        faceRegion[f - nI] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
+        faceTriangle[f - nI] = hit.triangle;
+    };
+    tbb::parallel_for(label(0), nBF, [&](label b) { nearestToFace(nI + b); });
     // The curves, and the chains of mesh edges that will follow them: the feature curves,
     // then the crossing curves (appended once the mesh has told which are concave). Their
     // concavity is seen from the mesh, whichever way the export's normals point.
@@ -674,20 +675,20 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     {
         // The faces merged at reflex nodes stay whole (the merges are undone by their
         // vertex lists if the template is kept instead), and those of the patches asked to.
-        std::vector<label> merged;
+        std::vector<label> keepWhole;
         for (const EdgeMerge& m : res.merges)
-            for (const FaceEdit& e : m.after) merged.push_back(e.face);
+            for (const FaceEdit& e : m.after) keepWhole.push_back(e.face);
         for (std::size_t p = 0; p < options.keepWholePatch.size() && p < mesh.patches.size(); ++p)
         {
             if (!options.keepWholePatch[p]) continue;
             const Patch& patch = mesh.patches[p];
             for (label f = patch.start; f < std::min(patch.start + patch.size, addr.boundaryEnd);
                  ++f)
-                merged.push_back(f);
+                keepWhole.push_back(f);
         }
-        std::sort(merged.begin(), merged.end());
+        std::sort(keepWhole.begin(), keepWhole.end());
         const WrappedFaceSplits ws =
-            shortcutWrappedFaces(mesh, addr, fc, mc, merged, firstCrossingCurve);
+            shortcutWrappedFaces(mesh, addr, fc, mc, keepWhole, firstCrossingCurve);
         res.nSplitFaces = static_cast<label>(ws.splits.size());
         res.nConcaveWrapped = ws.nConcaveLeft;
         if (!ws.splits.empty())
@@ -705,16 +706,11 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                 newRegion[oldToNew[nI + b] - nI] = faceRegion[b];
                 newTriangle[oldToNew[nI + b] - nI] = faceTriangle[b];
             }
-            // Both halves of a split face lie on other regions than the whole did.
-            for (const FaceSplit& fs : ws.splits)
-                for (label f : {oldToNew[fs.face], oldToNew[fs.face] + 1})
-                {
-                    const NearestHit hit = surface.nearest(geom.faceCentre(f));
-                    newRegion[f - nI] = hit.hit() ? sf.triangleRegion[hit.triangle] : 0;
-                    newTriangle[f - nI] = hit.triangle;
-                }
             faceRegion.swap(newRegion);
             faceTriangle.swap(newTriangle);
+            // Both halves of a split face lie on other regions than the whole did.
+            for (const FaceSplit& fs : ws.splits)
+                for (label f : {oldToNew[fs.face], oldToNew[fs.face] + 1}) nearestToFace(f);
             nBF = newNBF;
         }
     }

@@ -118,6 +118,14 @@ struct MorphedTemplate
     }
 };
 
+// The checks a verdict failed, as "a b c".
+std::string failedChecksText(const MeshVerdict& v)
+{
+    std::string failed;
+    for (const auto& c : v.failedChecks) failed += (failed.empty() ? "" : " ") + c;
+    return failed;
+}
+
 void stageFooter(const Timer& timer)
 {
     info() << "    time " << timer.seconds() << " s, peak memory " << formatBytes(peakMemoryBytes())
@@ -263,10 +271,9 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
             // The split faces' cells turn the edge with two boundary faces; on a dirty surface
             // the fitting may not make them valid. The fitting without those splits first,
             // then the template.
-            std::string failed;
-            for (const auto& c : fitted.failedChecks) failed += " " + c;
-            warning("boundary fitting left a mesh that fails checkMesh (" + failed.substr(1) +
-                    "; max skewness " + std::to_string(fitted.maxSkewness) + ") with " +
+            warning("boundary fitting left a mesh that fails checkMesh (" +
+                    failedChecksText(fitted) + "; max skewness " +
+                    std::to_string(fitted.maxSkewness) + ") with " +
                     std::to_string(fitResult.features.nSplitFaces) +
                     " boundary faces split along feature chains: fitting again without splits");
             morphed.restore(mesh, fitResult);
@@ -277,10 +284,9 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         }
         if (!fitted.ok())
         {
-            std::string failed;
-            for (const auto& c : fitted.failedChecks) failed += " " + c;
-            warning("boundary fitting left a mesh that fails checkMesh (" + failed.substr(1) +
-                    "; max skewness " + std::to_string(fitted.maxSkewness) +
+            warning("boundary fitting left a mesh that fails checkMesh (" +
+                    failedChecksText(fitted) + "; max skewness " +
+                    std::to_string(fitted.maxSkewness) +
                     "): keeping the unfitted, morphed template instead");
             morphed.restore(mesh, fitResult);
             if (renameDict) renameBoundary(mesh, *renameDict);
@@ -315,10 +321,8 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
                     }
                     else
                     {
-                        std::string failed;
-                        for (const auto& c : layered.failedChecks) failed += " " + c;
                         warning("the mesh with boundary layers fails checkMesh (" +
-                                failed.substr(1) + "): written without layers");
+                                failedChecksText(layered) + "): written without layers");
                     }
                 }
                 else
