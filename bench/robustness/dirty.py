@@ -611,8 +611,10 @@ def run(cmd, log, timeout=None, env=None):
     return rc, time.time() - t0, open(log, errors="replace").read()
 
 
-def figure(text, pattern, cast=float):
-    m = re.search(pattern, text)
+def figure(text, pattern, cast=float, last=False):
+    """The first match's group (the last's: a fitting run again reports again)."""
+    found = list(re.finditer(pattern, text)) if last else [re.search(pattern, text)]
+    m = found[-1] if found else None
     return cast(m.group(1)) if m else None
 
 
@@ -652,8 +654,8 @@ def meshOne(b, name, fn, binDir, work, timeout, cleanRef):
     row["rc"], row["time"] = rc, wall
     row["warnings"] = [l.split("Warning :", 1)[1].strip() for l in log.splitlines()
                        if "Warning :" in l]
-    row["offSurface"] = figure(log, r"fidelity: .*?; (\d+) points above", int)
-    row["maxOff"] = figure(log, r"fidelity: .*?local size: max ([0-9.eE+-]+)")
+    row["offSurface"] = figure(log, r"fidelity: .*?; (\d+) points above", int, last=True)
+    row["maxOff"] = figure(log, r"fidelity: .*?local size: max ([0-9.eE+-]+)", last=True)
     faces = boundaryFaces(caseDir)
     row["wrote"] = faces is not None
     if rc != 0:

@@ -670,6 +670,51 @@ double turningAngle(const FeatureCurve& curve, double s0, double s1)
 
 // 3 degrees over the chord and a chord either side of it: a circle of 60 chords' radius.
 constexpr double maxStraightTurn = 3.0 * M_PI / 180.0;
+
+// Whether the mesh is clearly concave at the curve where face f (split at p-q, detour the
+// points cut out of the chain) wraps round it: seen along the curve, the cell's centre lies
+// outside the angle between the detour's side and the other half's side (inside it where the
+// mesh is convex; unclear where the face is flat). Where one part touches another the curve's own
+// flag can be wrong: a box's edge on another box's face is convex for the box and concave
+// for their union (on a T-block with a box standing on it, 692 faces split there and the
+// quality guard moved 32 points off the surface).
+bool concaveAtFace(const PolyMesh& mesh, const MeshAddressing& addr, label f, label p, label q,
+                   std::span<const label> detour, const FeatureCurve& curve)
+{
+    const Point mid = 0.5 * (mesh.points[p] + mesh.points[q]);
+    double d;
+    const Point o = curve.at(curve.nearestParameter(mid, d));
+    Vector t = mesh.points[q] - mesh.points[p];
+    if (t.norm() <= VSMALL) return false;
+    t.normalize();
+    auto across = [&](const Point& x)
+    {
+        Vector v = x - o;
+        return Vector(v - v.dot(t) * t);
+    };
+    Point side = Point::Zero();
+    for (label k : detour) side += mesh.points[k];
+    side /= static_cast<double>(detour.size());
+    Point other = Point::Zero();
+    label nOther = 0;
+    const auto fv = mesh.face(f);
+    for (label k : fv)
+        if (k != p && k != q && std::find(detour.begin(), detour.end(), k) == detour.end())
+            other += mesh.points[k], ++nOther;
+    if (nOther == 0) return false;
+    other /= static_cast<double>(nOther);
+    // The cell's centre: the mean of its faces' corners (only its side of the curve counts).
+    const label cell = mesh.owner[f];
+    Point centre = Point::Zero();
+    label nCorners = 0;
+    for (label g : addr.cellFaces[cell])
+        for (label k : mesh.face(g)) centre += mesh.points[k], ++nCorners;
+    centre /= static_cast<double>(std::max<label>(nCorners, 1));
+    const Vector u = across(side), v = across(other), w = across(centre);
+    const double uv = u.cross(v).dot(t);
+    if (std::abs(uv) <= 0.1 * u.norm() * v.norm()) return false; // nearly flat: unclear
+    return u.cross(w).dot(t) * uv < 0.0 || w.cross(v).dot(t) * uv < 0.0;
+}
 } // namespace
 
 WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressing& addr,
@@ -740,7 +785,9 @@ WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressin
                     !arcLeavesChord(mesh, fv, forward ? q : p, forward ? p : q, 0.2 * chord);
                 if (!joined && !taken && detour && !flat)
                 {
-                    if (curves.curves[c].concave)
+                    const std::span<const label> cutOut(chain.data() + i + 1, bestJ - i - 1);
+                    if (curves.curves[c].concave ||
+                        concaveAtFace(mesh, addr, bestFace, p, q, cutOut, curve))
                     {
                         ++out.nConcaveLeft;
                     }

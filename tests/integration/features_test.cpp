@@ -456,6 +456,68 @@ TEST(FeatureCaptureWorkflow, UnweldedBoxIsWeldedAndMeshedAsTheWholeOne)
     expectOpenFoamMeshOk(apart.caseDir);
 }
 
+// An axis-aligned box between lo and hi, n by n triangle pairs a side, normals out.
+std::string blockStl(const std::string& name, std::array<double, 3> lo, std::array<double, 3> hi,
+                     int n)
+{
+    std::ostringstream out;
+    out.precision(12);
+    out << "solid " << name << '\n';
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side)
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j)
+                {
+                    auto at = [&](int a, int b)
+                    {
+                        std::array<double, 3> p{};
+                        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+                        p[axis] = side ? hi[axis] : lo[axis];
+                        p[u] = lo[u] + (hi[u] - lo[u]) * a / n;
+                        p[v] = lo[v] + (hi[v] - lo[v]) * b / n;
+                        return p;
+                    };
+                    const std::array<std::array<double, 3>, 4> q{at(i, j), at(i + 1, j),
+                                                                 at(i + 1, j + 1), at(i, j + 1)};
+                    const int order[2][6] = {{0, 2, 1, 0, 3, 2}, {0, 1, 2, 0, 2, 3}};
+                    for (int t = 0; t < 2; ++t)
+                    {
+                        out << "  facet normal 0 0 0\n    outer loop\n";
+                        for (int k = 0; k < 3; ++k)
+                        {
+                            const auto& p = q[order[side][3 * t + k]];
+                            out << "      vertex " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+                        }
+                        out << "    endloop\n  endfacet\n";
+                    }
+                }
+    out << "endsolid " << name << '\n';
+    return out.str();
+}
+
+// A tower standing on a block, face to face (a CAD assembly of two touching solids, meshed
+// inside their union): the tower's bottom edges are convex for the tower alone, as its own
+// triangles say, but concave for the union. Faces wrapped round them are not split there
+// (each split cell would be reflex: the quality guard moved a point back off the surface,
+// 0.18 of the local size; on the machined part with a block on it 22 points), the detours
+// are left and counted.
+TEST(FeatureCaptureWorkflow, TowerOnABlockIsNotSplitAlongTheirContact)
+{
+    const fs::path c = scratchDir("towerOnBlock");
+    std::ofstream(c / "parts.stl") << blockStl("block", {0, 0, 0}, {1, 1, 0.5}, 4)
+                                   << blockStl("tower", {0.23, 0.27, 0.5}, {0.61, 0.58, 0.9}, 3);
+    std::ofstream(c / "system" / "meshDict") << "FoamFile\n{\n    version 2.0;\n    format ascii;\n"
+                                                "    class dictionary;\n    object meshDict;\n}\n"
+                                                "surfaceFile \"parts.stl\";\nmaxCellSize 0.1;\n";
+    const Meshed m = runPolyMesher(c, 2);
+    ASSERT_EQ(m.status, 0) << m.log;
+    EXPECT_NE(m.log.find("24 curves (0 concave), 16 nodes"), std::string::npos) << m.log;
+    EXPECT_NE(m.log.find("chain detours round a face along concave curves left"), std::string::npos)
+        << m.log;
+    EXPECT_LT(m.fidelityMax, 0.05) << m.log;
+    expectOpenFoamMeshOk(m.caseDir);
+}
+
 // Issue 6 on a box whose edges lie off the octree's planes (moved, and turned about the
 // vertical): boundary faces of the dual then wrap round its edges, two of their corners near
 // the edge with no face edge between them, and the chain went round such a face; snapping
