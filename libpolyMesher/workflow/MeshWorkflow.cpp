@@ -17,6 +17,7 @@
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "template/TetTemplate.hpp"
+#include "workflow/CheckedFitting.hpp"
 #include "workflow/ConcaveCornerPeel.hpp"
 #include "workflow/MeshVerdict.hpp"
 
@@ -63,69 +64,6 @@ void stageHeader(const std::string& what)
     info() << "\n" << what << "\n" << std::string(what.size(), '~') << "\n";
 }
 
-// What boundary fitting may change in a mesh: the point positions and the boundary faces
-// (regrouped into patches), the patches and the face zones. The internal faces, the
-// cells and the number of points stay, so they are not copied.
-struct MorphedTemplate
-{
-    // The template positions of the points fitting moved (filled by fitBoundary).
-    PointJournal points;
-    label nInternalFaces = 0;
-    label nInternalVertices = 0;        // faceOffsets[nInternalFaces]
-    std::vector<label> boundaryOffsets; // of the boundary faces, from nInternalVertices
-    std::vector<label> boundaryVertices;
-    std::vector<label> boundaryOwner;
-    std::vector<Patch> patches;
-    std::vector<Zone> faceZones;
-
-    explicit MorphedTemplate(const PolyMesh& mesh)
-        : points(mesh.nPoints()), nInternalFaces(mesh.nInternalFaces()),
-          nInternalVertices(mesh.faceOffsets[mesh.nInternalFaces()]),
-          boundaryOffsets(mesh.faceOffsets.begin() + mesh.nInternalFaces(), mesh.faceOffsets.end()),
-          boundaryVertices(mesh.faceVertices.begin() + nInternalVertices, mesh.faceVertices.end()),
-          boundaryOwner(mesh.owner.begin() + mesh.nInternalFaces(), mesh.owner.end()),
-          patches(mesh.patches), faceZones(mesh.faceZones)
-    {
-    }
-
-    // Puts the template back into mesh, the fitted version of it (fit: what the fitting
-    // changed of its topology, undone first).
-    void restore(PolyMesh& mesh, const BoundaryFitterResult& fit)
-    {
-        reinsertPoints(mesh, fit.removedPoints);
-        if (!undoEdgeMerges(mesh, fit.merges))
-            fatal("runMeshWorkflow: a face the boundary fitting merged at a reflex node is not "
-                  "in the fitted mesh; the morphed template cannot be restored");
-        if (mesh.nPoints() != static_cast<label>(points.recorded.size()) ||
-            mesh.nInternalFaces() != nInternalFaces ||
-            mesh.faceOffsets[nInternalFaces] != nInternalVertices)
-        {
-            fatal("runMeshWorkflow: boundary fitting changed the internal faces or the points "
-                  "of the mesh; the morphed template cannot be restored");
-        }
-        points.restore(mesh.points);
-        points = PointJournal(0);
-        mesh.faceOffsets.resize(nInternalFaces);
-        mesh.faceOffsets.insert(mesh.faceOffsets.end(), boundaryOffsets.begin(),
-                                boundaryOffsets.end());
-        mesh.faceVertices.resize(nInternalVertices);
-        mesh.faceVertices.insert(mesh.faceVertices.end(), boundaryVertices.begin(),
-                                 boundaryVertices.end());
-        mesh.owner.resize(nInternalFaces);
-        mesh.owner.insert(mesh.owner.end(), boundaryOwner.begin(), boundaryOwner.end());
-        mesh.patches = patches; // copies: the fitting may be tried again from here
-        mesh.faceZones = faceZones;
-    }
-};
-
-// The checks a verdict failed, as "a b c".
-std::string failedChecksText(const MeshVerdict& v)
-{
-    std::string failed;
-    for (const auto& c : v.failedChecks) failed += (failed.empty() ? "" : " ") + c;
-    return failed;
-}
-
 void stageFooter(const Timer& timer)
 {
     info() << "    time " << timer.seconds() << " s, peak memory " << formatBytes(peakMemoryBytes())
@@ -148,7 +86,6 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     }
     if (layerDict) readBoundaryLayerSettings(*layerDict, {}); // checks the values now
     const MeshQualityLimits qualityLimits = readMeshQualityLimits(meshDict);
-    const bool followCrossings = meshDict.getOrDefault<bool>("followSurfaceCrossings", true);
 
     Timer timer;
     stageHeader("Surface");
@@ -233,66 +170,16 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
     {
         stageHeader("Boundary fitting");
         timer.reset();
-        BoundaryFitterOptions fitOptions;
+        const bool layersToCome = layerDict && lastStage >= stageIndex("boundaryLayerGeneration");
+        BoundaryFitterOptions fitOptions = fittingOptions(meshDict, mesh.patches, layersToCome);
         fitOptions.assignPatches = lastStage >= stageIndex("patchAssignment");
         fitOptions.captureFeatures = lastStage >= stageIndex("edgeExtraction");
         if (lastStage < stageIndex("meshOptimisation")) fitOptions.nOptimisationCycles = 0;
-        fitOptions.features.featureAngle = meshDict.getOrDefault<double>("featureAngle", 45.0);
-        fitOptions.features.followCrossings = followCrossings;
-        fitOptions.guard.maxNonOrtho = qualityLimits.maxNonOrthogonality;
-        fitOptions.guard.maxSkewness = qualityLimits.maxSkewness;
-        // Layers to come repeat the surface mesh's non-orthogonality on every side face: the
-        // orthogonaliser then weighs the boundary edges too (not without layers: there it
-        // only costs the cells at the wall).
-        if (layerDict && lastStage >= stageIndex("boundaryLayerGeneration") &&
-            asksForLayers(*layerDict))
-        {
-            fitOptions.orthogonaliser.boundaryEdgeWeight = layeredBoundaryEdgeWeight;
-            fitOptions.polish = false; // the layers polish the mesh they make
-            // The faces of the patches to get layers stay whole (FeatureCaptureOptions).
-            const BoundaryLayerSettings toLayer =
-                readBoundaryLayerSettings(*layerDict, mesh.patches);
-            for (const PatchLayerSettings& p : toLayer.patches)
-                fitOptions.features.keepWholePatch.push_back(p.nLayers > 0);
-        }
         const SearchNearest nearest(search);
-        // The morphed template passes every check; the fitted mesh must too, or the
-        // template is what gets written (with the user's patch names), and the log says so.
-        // Fitting moves points and regroups boundary faces only, so the template positions
-        // of the points it moves and the boundary part are all of the morphed template that
-        // need keeping.
-        MorphedTemplate morphed(mesh);
-        fitOptions.templateJournal = &morphed.points;
-        const Dictionary* renameDict = meshDict.findDict("renameBoundary");
-        BoundaryFitterResult fitResult = fitBoundary(mesh, nearest, fitOptions, renameDict);
-        MeshVerdict fitted = meshVerdict(mesh);
-        if (!fitted.ok() && fitResult.features.nSplitFaces > 0)
-        {
-            // The split faces' cells turn the edge with two boundary faces; on a dirty surface
-            // the fitting may not make them valid. The fitting without those splits first,
-            // then the template.
-            warning("boundary fitting left a mesh that fails checkMesh (" +
-                    failedChecksText(fitted) + "; max skewness " +
-                    std::to_string(fitted.maxSkewness) + ") with " +
-                    std::to_string(fitResult.features.nSplitFaces) +
-                    " boundary faces split along feature chains: fitting again without splits");
-            morphed.restore(mesh, fitResult);
-            morphed.points = PointJournal(mesh.nPoints());
-            fitOptions.features.splitWrappedFaces = false;
-            fitResult = fitBoundary(mesh, nearest, fitOptions, renameDict);
-            fitted = meshVerdict(mesh);
-        }
-        if (!fitted.ok())
-        {
-            warning("boundary fitting left a mesh that fails checkMesh (" +
-                    failedChecksText(fitted) + "; max skewness " +
-                    std::to_string(fitted.maxSkewness) +
-                    "): keeping the unfitted, morphed template instead");
-            morphed.restore(mesh, fitResult);
-            if (renameDict) renameBoundary(mesh, *renameDict);
-            if (summary) summary->fittingRejected = true;
-            fitted = meshVerdict(mesh);
-        }
+        CheckedFitting fit =
+            fitBoundaryChecked(mesh, nearest, fitOptions, meshDict.findDict("renameBoundary"));
+        if (summary) summary->fittingRejected = fit.templateKept;
+        MeshVerdict fitted = std::move(fit.verdict);
         verdict = std::move(fitted);
         stageFooter(timer);
         done = stopAfter.empty() ? "meshOptimisation" : stopAfter;

@@ -138,7 +138,11 @@ TEST(FitBoundary, SphereCaseThreadsAndCheckMesh)
     }
     const std::string boundary = readAll(a / "constant/polyMesh/boundary");
     EXPECT_NE(boundary.find("wall"), std::string::npos);
-    std::cout << readAll(a / "log");
+    // It ends, as polyMesher does, with the checkMesh summary of what it wrote.
+    const std::string log = readAll(a / "log");
+    EXPECT_NE(log.find("non-orthogonality max "), std::string::npos) << log;
+    EXPECT_NE(log.find("    Mesh OK.\nEnd"), std::string::npos) << log;
+    std::cout << log;
     checkFitted(a, sphere);
     checkMeshOk(a);
     fs::remove_all(b);

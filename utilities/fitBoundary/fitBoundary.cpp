@@ -1,20 +1,20 @@
 // fitBoundary: fits the morphed polyhedral template in constant/polyMesh to the surface
 // named by system/meshDict (surfaceFile, relative to the case): projection, feature
-// capture, untangling, smoothing, patches and renameBoundary; writes the result back
-// to constant/polyMesh.
+// capture, untangling, smoothing, patches and renameBoundary, held to checkMesh as
+// polyMesher holds it (workflow/CheckedFitting); writes the result back to
+// constant/polyMesh and ends with its checkMesh summary.
 #include <filesystem>
 
 #include "core/ArgList.hpp"
 #include "core/Dictionary.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
-#include "fitting/BoundaryFitter.hpp"
 #include "mesh/PolyMeshIO.hpp"
 #include "octree/Octree.hpp"
 #include "octree/OctreeSettings.hpp"
-#include "quality/MeshQualityLimits.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfaceSearch.hpp"
+#include "workflow/CheckedFitting.hpp"
 
 namespace fs = std::filesystem;
 
@@ -29,7 +29,8 @@ int main(int argc, char** argv)
                                 "(meshDict followSurfaceCrossings)");
     args.addFlag("ascii", "write the polyMesh in ascii instead of binary");
     args.addOption("featureAngle", "DEGREES",
-                   "angle between triangle normals that makes a feature edge (45)");
+                   "angle between triangle normals that makes a feature edge (meshDict "
+                   "featureAngle, 45)");
     return pm::runUtility(
         argc, argv, args,
         [&](const pm::ArgList& a)
@@ -51,17 +52,15 @@ int main(int argc, char** argv)
             const fs::path polyMeshDir = caseDir / "constant" / "polyMesh";
             pm::PolyMesh mesh = pm::readPolyMesh(polyMeshDir);
 
-            pm::BoundaryFitterOptions options;
+            // As polyMesher fits it, layers to come (generateBoundaryLayers) included.
+            pm::BoundaryFitterOptions options = pm::fittingOptions(meshDict, mesh.patches, true);
             options.captureFeatures = !a.found("noFeatures");
-            options.features.featureAngle = a.optionScalar("featureAngle", 45.0);
+            options.features.featureAngle =
+                a.optionScalar("featureAngle", options.features.featureAngle);
             options.features.followCrossings =
-                meshDict.getOrDefault<bool>("followSurfaceCrossings", true) &&
-                !a.found("noCrossings");
-            const pm::MeshQualityLimits limits = pm::readMeshQualityLimits(meshDict);
-            options.guard.maxNonOrtho = limits.maxNonOrthogonality;
-            options.guard.maxSkewness = limits.maxSkewness;
-            const pm::Dictionary* rename = meshDict.findDict("renameBoundary");
-            pm::fitBoundary(mesh, nearest, options, rename);
+                options.features.followCrossings && !a.found("noCrossings");
+            const pm::CheckedFitting fit =
+                pm::fitBoundaryChecked(mesh, nearest, options, meshDict.findDict("renameBoundary"));
 
             pm::PolyMeshWriteOptions wo;
             wo.binary = !a.found("ascii");
@@ -69,8 +68,18 @@ int main(int argc, char** argv)
             pm::info() << "Wrote " << polyMeshDir.string() << ": " << mesh.nCells() << " cells, "
                        << mesh.nFaces() << " faces, " << mesh.nPoints() << " points, "
                        << mesh.patches.size() << " patches\n"
+                       << "    non-orthogonality max " << fit.verdict.maxNonOrthogonality
+                       << " average " << fit.verdict.avgNonOrthogonality << ", max skewness "
+                       << fit.verdict.maxSkewness << "\n"
                        << "fitBoundary: " << total.seconds() << " s, peak memory "
-                       << pm::formatBytes(pm::peakMemoryBytes()) << "\nEnd\n";
+                       << pm::formatBytes(pm::peakMemoryBytes()) << "\n";
+            if (!fit.verdict.ok())
+            {
+                pm::info() << "    Failed " << fit.verdict.failedChecks.size()
+                           << " mesh checks: " << pm::failedChecksText(fit.verdict) << "\nEnd\n";
+                return 1;
+            }
+            pm::info() << "    Mesh OK.\nEnd\n";
             return 0;
         });
 }
