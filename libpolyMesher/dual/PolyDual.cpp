@@ -386,7 +386,11 @@ PolyMesh polyDual(const TetMesh& tm, const PolyDualOptions& options, PolyDualSta
                   [&](label t)
                   {
                       if (dualPointOf[t] < 0) return;
-                      const auto& v = tets[t];
+                      // Summed in the order of the points' numbers, not the tet's own order
+                      // (a tet mesh read back from constant/polyMesh lists its corners in
+                      // another): polyDual then makes polyMesher's points to the last bit.
+                      auto v = tets[t];
+                      std::sort(v.begin(), v.end());
                       mesh.points[dualPointOf[t]] = 0.25 * (tm.points[v[0]] + tm.points[v[1]] +
                                                             tm.points[v[2]] + tm.points[v[3]]);
                   });

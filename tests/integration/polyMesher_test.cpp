@@ -224,6 +224,29 @@ TEST(PolyMesherWorkflow, GenerateBoundaryLayersUtility)
     EXPECT_NE(check.output.find("Mesh OK."), std::string::npos) << check.output;
 }
 
+// The utilities chained through the case directory (octreeMesh, polyDual, fitBoundary,
+// generateBoundaryLayers, as the tutorials' Allrun scripts run them) make polyMesher's mesh
+// to the last byte: the same options from meshDict, the same checks and fallbacks, and the
+// dual's points summed alike whether its tets come from memory or from constant/polyMesh.
+TEST(PolyMesherWorkflow, UtilityChainGivesPolyMeshersBytes)
+{
+    const fs::path c = generatedTutorial("pipeBend");
+    std::ofstream(c / "system" / "meshDict", std::ios::app)
+        << "\nboundaryLayers { nLayers 0; patchBoundaryLayers { walls { nLayers 2; } } }\n";
+    const std::string caseArg = " -case " + c.string();
+    const CommandResult whole = run((binDir / "polyMesher").string() + caseArg);
+    ASSERT_EQ(whole.status, 0) << whole.output;
+    const std::string polyMesherBytes = polyMeshBytes(c);
+    fs::remove_all(c / "constant" / "polyMesh");
+    for (const char* tool : {"octreeMesh", "polyDual", "fitBoundary", "generateBoundaryLayers"})
+    {
+        const CommandResult r = run((binDir / tool).string() + caseArg);
+        ASSERT_EQ(r.status, 0) << tool << "\n" << r.output;
+    }
+    EXPECT_FALSE(polyMesherBytes.empty());
+    EXPECT_TRUE(polyMesherBytes == polyMeshBytes(c)) << "the chain's mesh is not polyMesher's";
+}
+
 TEST(PolyMesherWorkflow, SolversRunOnThePipeBend)
 {
     if (!haveOpenFoam() || !fs::exists("/usr/bin/simpleFoam"))
