@@ -358,6 +358,60 @@ TEST(FeatureCaptureWorkflow, BoxWithHolesEveryEdgeIsFollowedByMeshEdges)
 
 namespace
 {
+// Calls tri(a, b, c) for each triangle of the axis-aligned box between lo and hi, each side
+// n x n quads, corners counter-clockwise seen from outside.
+template <class Tri>
+void forEachBoxTriangle(std::array<double, 3> lo, std::array<double, 3> hi, int n, Tri tri)
+{
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side)
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j)
+                {
+                    // (u, v) in the side's plane, w = side.
+                    auto at = [&](int a, int b)
+                    {
+                        std::array<double, 3> p{};
+                        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+                        p[axis] = side ? hi[axis] : lo[axis];
+                        p[u] = lo[u] + (hi[u] - lo[u]) * a / n;
+                        p[v] = lo[v] + (hi[v] - lo[v]) * b / n;
+                        return p;
+                    };
+                    const auto p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1),
+                               p01 = at(i, j + 1);
+                    if (side == 1)
+                    {
+                        tri(p00, p10, p11);
+                        tri(p00, p11, p01);
+                    }
+                    else
+                    {
+                        tri(p00, p11, p10);
+                        tri(p00, p01, p11);
+                    }
+                }
+}
+
+// The box between lo and hi as an ASCII STL solid named name.
+std::string blockStl(const std::string& name, std::array<double, 3> lo, std::array<double, 3> hi,
+                     int n)
+{
+    std::ostringstream out;
+    out.precision(12);
+    out << "solid " << name << '\n';
+    forEachBoxTriangle(lo, hi, n,
+                       [&](const auto&... corners)
+                       {
+                           out << "  facet normal 0 0 0\n    outer loop\n";
+                           for (const auto& p : {corners...})
+                               out << "      vertex " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+                           out << "    endloop\n  endfacet\n";
+                       });
+    out << "endsolid " << name << '\n';
+    return out.str();
+}
+
 // A unit box turned by degrees about the vertical axis through its centre and moved by
 // offset (off the octree's planes), each side n x n quads, as an ASCII STL; with jitter > 0
 // every triangle has its own three corners, each moved by up to jitter per coordinate (a CAD
@@ -387,34 +441,7 @@ std::string boxStl(int n, double jitter, double offset = 0.0123, double degrees 
         corner(c);
         out << "    endloop\n  endfacet\n";
     };
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side)
-            for (int i = 0; i < n; ++i)
-                for (int j = 0; j < n; ++j)
-                {
-                    // (u, v) in the side's plane, w = side; corners counter-clockwise seen
-                    // from outside.
-                    auto at = [&](int a, int b)
-                    {
-                        std::array<double, 3> p{};
-                        p[axis] = side;
-                        p[(axis + 1) % 3] = double(a) / n;
-                        p[(axis + 2) % 3] = double(b) / n;
-                        return p;
-                    };
-                    const auto p00 = at(i, j), p10 = at(i + 1, j), p11 = at(i + 1, j + 1),
-                               p01 = at(i, j + 1);
-                    if (side == 1)
-                    {
-                        tri(p00, p10, p11);
-                        tri(p00, p11, p01);
-                    }
-                    else
-                    {
-                        tri(p00, p11, p10);
-                        tri(p00, p01, p11);
-                    }
-                }
+    forEachBoxTriangle({0, 0, 0}, {1, 1, 1}, n, tri);
     out << "endsolid box\n";
     return out.str();
 }
@@ -454,45 +481,6 @@ TEST(FeatureCaptureWorkflow, UnweldedBoxIsWeldedAndMeshedAsTheWholeOne)
     std::cout << "    box: uncovered samples " << cw.uncoveredConvex << " whole, "
               << ca.uncoveredConvex << " welded (of 39 per curve)\n";
     expectOpenFoamMeshOk(apart.caseDir);
-}
-
-// An axis-aligned box between lo and hi, n by n triangle pairs a side, normals out.
-std::string blockStl(const std::string& name, std::array<double, 3> lo, std::array<double, 3> hi,
-                     int n)
-{
-    std::ostringstream out;
-    out.precision(12);
-    out << "solid " << name << '\n';
-    for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side)
-            for (int i = 0; i < n; ++i)
-                for (int j = 0; j < n; ++j)
-                {
-                    auto at = [&](int a, int b)
-                    {
-                        std::array<double, 3> p{};
-                        const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-                        p[axis] = side ? hi[axis] : lo[axis];
-                        p[u] = lo[u] + (hi[u] - lo[u]) * a / n;
-                        p[v] = lo[v] + (hi[v] - lo[v]) * b / n;
-                        return p;
-                    };
-                    const std::array<std::array<double, 3>, 4> q{at(i, j), at(i + 1, j),
-                                                                 at(i + 1, j + 1), at(i, j + 1)};
-                    const int order[2][6] = {{0, 2, 1, 0, 3, 2}, {0, 1, 2, 0, 2, 3}};
-                    for (int t = 0; t < 2; ++t)
-                    {
-                        out << "  facet normal 0 0 0\n    outer loop\n";
-                        for (int k = 0; k < 3; ++k)
-                        {
-                            const auto& p = q[order[side][3 * t + k]];
-                            out << "      vertex " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
-                        }
-                        out << "    endloop\n  endfacet\n";
-                    }
-                }
-    out << "endsolid " << name << '\n';
-    return out.str();
 }
 
 // A tower standing on a block, face to face (a CAD assembly of two touching solids, meshed
