@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -246,9 +247,18 @@ void FittingGeometry::build(const PolyMesh& mesh, const MeshAddressing& addr,
     const label nF = mesh.nFaces();
     const label nC = mesh.nCells();
     ++version;
-    faceCentres.resize(nF);
-    faceAreas.resize(nF);
-    cells.resize(nC);
+    // Every figure is worked out again: the old ones go first, so that a mesh with more
+    // faces (the feature capture's splits) holds no old and new arrays at once, nor twice
+    // the room the growth of a vector would reserve.
+    auto sized = [](auto& v, label n)
+    {
+        if (v.size() == std::size_t(n)) return;
+        std::remove_reference_t<decltype(v)>().swap(v);
+        v.resize(n);
+    };
+    sized(faceCentres, nF);
+    sized(faceAreas, nF);
+    sized(cells, nC);
     tbb::parallel_for(label(0), nF,
                       [&](label f)
                       { faceCentreAndArea(points, mesh.face(f), faceCentres[f], faceAreas[f]); });

@@ -229,9 +229,13 @@ std::optional<FittingBand> fittingBand(const PolyMesh& mesh, int depth, double m
         band.frozen[i] = dist[band.fullPoint[i]] > depth;
         band.nMovablePoints += !band.frozen[i];
     }
-    m.faceOffsets.reserve(nBandFaces + 1);
-    m.faceVertices.reserve(nVertices);
-    m.owner.reserve(nBandFaces);
+    // Room for the feature capture to split every fitted boundary face once (a face and two
+    // vertices more each) without moving the arrays: pages never written cost no memory,
+    // a move held the old and new arrays at once.
+    const label nFitted = nF - nI;
+    m.faceOffsets.reserve(nBandFaces + nFitted + 1);
+    m.faceVertices.reserve(nVertices + 2 * std::size_t(nFitted));
+    m.owner.reserve(nBandFaces + nFitted);
     m.neighbour.reserve(nBandInternal);
     auto addFace = [&](label f, bool reversed, label own)
     {

@@ -9,38 +9,63 @@ namespace pm
 namespace
 {
 // Builds a CSR list from the (row, value) pairs forEachPair(emit) emits, by a counting
-// sort in two passes over them (no list of pairs is kept), then sorts and deduplicates
-// each row. The result does not depend on the order the pairs come in.
+// sort over them (no list of pairs is kept), then sorts and deduplicates each row. The
+// result does not depend on the order the pairs come in. The pairs are gathered a block of
+// rows at a time, each block from a pass of its own over the pairs: the rows before
+// deduplication (three times the final list for the cells and the edges of a point) were
+// the top of the fitting's memory when the feature capture builds the addressing again.
+// exactCapacity: the list is given back its spare room (it was reserved for every pair).
 template <class ForEachPair>
-void buildCsr(label nRows, const ForEachPair& forEachPair, CsrList& out)
+void buildCsr(label nRows, const ForEachPair& forEachPair, CsrList& out, bool exactCapacity = true)
 {
-    std::vector<label> next(nRows + 1, 0);
-    forEachPair([&](label r, label) { ++next[r + 1]; });
-    for (label r = 0; r < nRows; ++r) next[r + 1] += next[r];
-    std::vector<label> raw(next[nRows]);
-    // next[r] runs from the start of row r to its end, which is the start of row r + 1.
-    forEachPair([&](label r, label v) { raw[next[r]++] = v; });
-    for (label r = nRows; r > 0; --r) next[r] = next[r - 1];
-    next[0] = 0;
-    std::vector<label> uniqueCount(nRows, 0);
-    tbb::parallel_for(label(0), nRows,
-                      [&](label r)
-                      {
-                          auto b = raw.begin() + next[r];
-                          auto e = raw.begin() + next[r + 1];
-                          std::sort(b, e);
-                          uniqueCount[r] = static_cast<label>(std::unique(b, e) - b);
-                      });
+    // start[r]: where row r begins among all the pairs, repeats included.
+    std::vector<label> start(nRows + 1, 0);
+    forEachPair([&](label r, label) { ++start[r + 1]; });
+    for (label r = 0; r < nRows; ++r) start[r + 1] += start[r];
+    const std::size_t total = std::size_t(start[nRows]);
     out.offsets.assign(nRows + 1, 0);
-    for (label r = 0; r < nRows; ++r) out.offsets[r + 1] = out.offsets[r] + uniqueCount[r];
-    uniqueCount = std::vector<label>();
-    out.list.resize(out.offsets[nRows]);
-    tbb::parallel_for(label(0), nRows,
-                      [&](label r)
-                      {
-                          std::copy_n(raw.begin() + next[r], out.offsets[r + 1] - out.offsets[r],
-                                      out.list.begin() + out.offsets[r]);
-                      });
+    out.list.clear();
+    out.list.reserve(total);
+    // About a quarter of the pairs per block, and no block smaller than 4 Mi pairs (a pass
+    // over the pairs is then cheap beside the sorts).
+    const std::size_t blockPairs = std::max<std::size_t>(total / 4 + 1, std::size_t(1) << 22);
+    std::vector<label> raw;
+    for (label r0 = 0; r0 < nRows;)
+    {
+        label r1 = r0 + 1;
+        while (r1 < nRows && std::size_t(start[r1 + 1] - start[r0]) <= blockPairs) ++r1;
+        const label first = start[r0];
+        raw.resize(std::size_t(start[r1] - first));
+        // start[r] runs from the start of row r to its end, then is put back.
+        forEachPair(
+            [&](label r, label v)
+            {
+                if (r >= r0 && r < r1) raw[start[r]++ - first] = v;
+            });
+        for (label r = r1 - 1; r > r0; --r) start[r] = start[r - 1];
+        start[r0] = first;
+        tbb::parallel_for(r0, r1,
+                          [&](label r)
+                          {
+                              auto b = raw.begin() + (start[r] - first);
+                              auto e = raw.begin() + (start[r + 1] - first);
+                              std::sort(b, e);
+                              out.offsets[r + 1] = static_cast<label>(std::unique(b, e) - b);
+                          });
+        for (label r = r0; r < r1; ++r) out.offsets[r + 1] += out.offsets[r];
+        out.list.resize(std::size_t(out.offsets[r1]));
+        tbb::parallel_for(r0, r1,
+                          [&](label r)
+                          {
+                              std::copy_n(raw.begin() + (start[r] - first),
+                                          out.offsets[r + 1] - out.offsets[r],
+                                          out.list.begin() + out.offsets[r]);
+                          });
+        r0 = r1;
+    }
+    raw = std::vector<label>();
+    start = std::vector<label>();
+    if (exactCapacity) out.list.shrink_to_fit();
 }
 } // namespace
 
@@ -108,7 +133,7 @@ void MeshAddressing::build(const PolyMesh& mesh, label fittedEnd)
     {
         // The full table for the time it takes to find the points near the boundary.
         CsrList all;
-        buildCsr(nP, edgePairs(0, nF), all);
+        buildCsr(nP, edgePairs(0, nF), all, false);
         std::vector<char> near(nP, 0);
         std::vector<label> front, next;
         for (label f = nI; f < nB; ++f)

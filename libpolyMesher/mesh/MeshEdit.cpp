@@ -135,13 +135,13 @@ std::vector<label> splitBoundaryFaces(PolyMesh& mesh, std::vector<FaceSplit> spl
         for (label f = nI; f < nF; ++f) oldToNew[f] = f;
         return oldToNew;
     }
-    std::vector<label> offsets(mesh.faceOffsets.begin(), mesh.faceOffsets.begin() + nI + 1);
-    std::vector<label> vertices(mesh.faceVertices.begin(),
-                                mesh.faceVertices.begin() + mesh.faceOffsets[nI]);
-    std::vector<label> owner(mesh.owner.begin(), mesh.owner.begin() + nI);
-    offsets.reserve(nF + splits.size() + 1);
-    vertices.reserve(mesh.faceVertices.size() + 2 * splits.size());
-    owner.reserve(nF + splits.size());
+    // The boundary faces are made again in arrays of their own, then written after the
+    // internal faces in place: no copy of the internal faces (most of the mesh) is made.
+    const label nIV = mesh.faceOffsets[nI];
+    std::vector<label> offsets, vertices, owner;
+    offsets.reserve(nF - nI + splits.size());
+    vertices.reserve(mesh.faceVertices.size() - nIV + 2 * splits.size());
+    owner.reserve(nF - nI + splits.size());
     // Corners of f from `from` round to `to`, both included.
     auto arc = [&](std::span<const label> f, label from, label to)
     {
@@ -152,12 +152,12 @@ std::vector<label> splitBoundaryFaces(PolyMesh& mesh, std::vector<FaceSplit> spl
             vertices.push_back(f[k]);
             if (f[k] == to) break;
         }
-        offsets.push_back(static_cast<label>(vertices.size()));
+        offsets.push_back(nIV + static_cast<label>(vertices.size()));
     };
     std::size_t next = 0;
     for (label f = nI; f < nF; ++f)
     {
-        oldToNew[f] = static_cast<label>(owner.size());
+        oldToNew[f] = nI + static_cast<label>(owner.size());
         const auto fv = mesh.face(f);
         if (next < splits.size() && splits[next].face == f)
         {
@@ -170,7 +170,7 @@ std::vector<label> splitBoundaryFaces(PolyMesh& mesh, std::vector<FaceSplit> spl
         else
         {
             vertices.insert(vertices.end(), fv.begin(), fv.end());
-            offsets.push_back(static_cast<label>(vertices.size()));
+            offsets.push_back(nIV + static_cast<label>(vertices.size()));
             owner.push_back(mesh.owner[f]);
         }
     }
@@ -184,9 +184,16 @@ std::vector<label> splitBoundaryFaces(PolyMesh& mesh, std::vector<FaceSplit> spl
     }
     for (Zone& z : mesh.faceZones)
         for (label& f : z.items) f = oldToNew[f];
-    mesh.faceOffsets = std::move(offsets);
-    mesh.faceVertices = std::move(vertices);
-    mesh.owner = std::move(owner);
+    // Exact sizes where the arrays must grow (a vector's own growth would reserve twice).
+    auto writeAfter = [](std::vector<label>& to, std::size_t at, const std::vector<label>& from)
+    {
+        if (to.capacity() < at + from.size()) to.reserve(at + from.size());
+        to.resize(at + from.size());
+        std::copy(from.begin(), from.end(), to.begin() + at);
+    };
+    writeAfter(mesh.faceOffsets, std::size_t(nI) + 1, offsets);
+    writeAfter(mesh.faceVertices, std::size_t(nIV), vertices);
+    writeAfter(mesh.owner, std::size_t(nI), owner);
     return oldToNew;
 }
 
