@@ -125,8 +125,9 @@ bool faceHasPoint(const PolyMesh& mesh, label f, label p)
 // a sphere in a large box. Built once per call.
 struct IdealPlanes
 {
-    std::vector<label> faces; // ascending
-    CsrList pointSlots;       // per moving point: indices into faces
+    // Per moving point: its faces. Their labels, not slots in a list of the faces around the
+    // moving points (that list was 4 bytes a face more at the orthogonaliser's peak).
+    CsrList pointFaces;
     const PolyMesh* mesh = nullptr;
     const FittingGeometry* geom = nullptr; // the figures, at the last update
     double badFaceWeight = 0.0;
@@ -207,26 +208,8 @@ struct IdealPlanes
         {
             pointEdges.offsets.assign(points.size() + 1, 0);
         }
-        // The faces, ascending: those with a moving point, marked in parallel.
-        {
-            std::vector<char> pointIn(m.nPoints(), 0), faceIn(m.nFaces(), 0);
-            for (label p : points) pointIn[p] = 1;
-            tbb::parallel_for(label(0), m.nFaces(),
-                              [&](label f)
-                              {
-                                  char in = 0;
-                                  for (label v : m.face(f)) in |= pointIn[v];
-                                  faceIn[f] = in;
-                              });
-            for (label f = 0; f < m.nFaces(); ++f)
-            {
-                if (faceIn[f]) faces.push_back(f);
-            }
-        }
-        faces.shrink_to_fit();
         // Each face of a point once: from its owner cell, which holds the point too. Counted,
-        // then listed as slots in faces, per point in parallel (in the order of one pass), with
-        // no list of the faces themselves held.
+        // then listed, per point in parallel (in the order of one pass).
         auto forFacesOf = [&](label p, const auto& fn)
         {
             for (label c : addr.pointCells[p])
@@ -237,28 +220,22 @@ struct IdealPlanes
                 }
             }
         };
-        pointSlots.offsets.assign(points.size() + 1, 0);
+        pointFaces.offsets.assign(points.size() + 1, 0);
         tbb::parallel_for(std::size_t(0), points.size(),
                           [&](std::size_t i)
                           {
                               label n = 0;
                               forFacesOf(points[i], [&](label) { ++n; });
-                              pointSlots.offsets[i + 1] = n;
+                              pointFaces.offsets[i + 1] = n;
                           });
         for (std::size_t i = 0; i < points.size(); ++i)
-            pointSlots.offsets[i + 1] += pointSlots.offsets[i];
-        pointSlots.list.resize(pointSlots.offsets.back());
+            pointFaces.offsets[i + 1] += pointFaces.offsets[i];
+        pointFaces.list.resize(pointFaces.offsets.back());
         tbb::parallel_for(std::size_t(0), points.size(),
                           [&](std::size_t i)
                           {
-                              label k = pointSlots.offsets[i];
-                              forFacesOf(points[i],
-                                         [&](label f)
-                                         {
-                                             pointSlots.list[k++] = static_cast<label>(
-                                                 std::lower_bound(faces.begin(), faces.end(), f) -
-                                                 faces.begin());
-                                         });
+                              label k = pointFaces.offsets[i];
+                              forFacesOf(points[i], [&](label f) { pointFaces.list[k++] = f; });
                           });
     }
 
@@ -296,9 +273,8 @@ struct IdealPlanes
     {
         Vector sum = Vector::Zero();
         double wSum = 0.0;
-        for (label k : pointSlots[static_cast<label>(i)])
+        for (label f : pointFaces[static_cast<label>(i)])
         {
-            const label f = faces[k];
             Vector normal;
             double weight;
             plane(f, normal, weight);
@@ -374,15 +350,17 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     res.nActivePoints = static_cast<label>(active.size());
     const double minMove3 = options.minMove * options.minMove * options.minMove;
     // Per moving point (index into active), not per mesh point: the fitting's memory
-    // peak is here on large meshes.
+    // peak is here on large meshes. The worst figures around a point before an iteration
+    // come from the cells' figures as they were then (worstCosBefore, worstSkewBefore), not
+    // kept per point: 4 bytes a point instead of 24 (4.3 M points on the saw).
     struct PointState
     {
-        double cosBefore = 1.0, skewBefore = 0.0; // worst around it before this iteration
-        float stepScale = 1.0f;                   // halved at every undo
+        unsigned char halvings = 0; // of its step, one at every undo
         char frozen = 0, undo = 0;
         char asked = 0; // a mover in the last iteration
     };
     std::vector<PointState> state(active.size());
+    std::vector<double> worstCosBefore, worstSkewBefore;
     // Trial positions of the movers only; SafeMove leaves their positions before the
     // move in the same array (moverBefore).
     std::vector<Point> trial, moverBefore, backTo;
@@ -403,6 +381,16 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         {
             wc = std::min(wc, worstCos[c]);
             ws = std::max(ws, worstSkew[c]);
+        }
+    };
+    auto pointWorstBefore = [&](label p, double& wc, double& ws)
+    {
+        wc = 1.0;
+        ws = 0.0;
+        for (label c : addr.pointCells[p])
+        {
+            wc = std::min(wc, worstCosBefore[c]);
+            ws = std::max(ws, worstSkewBefore[c]);
         }
     };
     auto cellsAround = [&](const std::vector<label>& points, std::vector<label>& cells)
@@ -464,6 +452,8 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     {
         ++res.nIterations;
         planes.update(geom, options.badFaceWeight);
+        worstCosBefore = worstCos;
+        worstSkewBefore = worstSkew;
         // The points that move (indices into active, their points and trial positions).
         movers.clear();
         undonePoints.clear();
@@ -491,8 +481,8 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                         for (label c : addr.pointCells[p]) around |= movedCell(c);
                         if (!around) return;
                     }
-                    pointWorst(p, st.cosBefore, st.skewBefore);
-                    Vector step = st.stepScale * options.relax * planes.step(i, mesh.points[p]);
+                    const float stepScale = std::ldexp(1.0f, -st.halvings);
+                    Vector step = stepScale * options.relax * planes.step(i, mesh.points[p]);
                     double volume = 0.0;
                     for (label c : addr.pointCells[p]) volume += std::abs(geom.cells[c].volume);
                     const double s2 = step.squaredNorm();
@@ -537,6 +527,11 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         boundaryAsked.clear();
         if (slide)
         {
+            // Sized once (as the undo lists below): doubling left the smaller buffers behind in
+            // the heap, up to a tenth of the peak on the saw.
+            std::size_t nAsked = 0;
+            for (label i : movers) nAsked += addr.isBoundaryPoint[active[i]] != 0;
+            boundaryAsked.reserve(nAsked);
             for (std::size_t k = 0; k < movers.size(); ++k)
             {
                 const label i = movers[k];
@@ -583,16 +578,22 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                                   PointState& st = state[i];
                                   st.undo = 0;
                                   if (mesh.points[p] == moverBefore[k]) return;
-                                  double wc, ws;
+                                  double wc, ws, cosBefore, skewBefore;
                                   pointWorst(p, wc, ws);
-                                  const bool worseCos =
-                                      wc < st.cosBefore - 1e-12 && wc < allowedCos;
+                                  pointWorstBefore(p, cosBefore, skewBefore);
+                                  const bool worseCos = wc < cosBefore - 1e-12 && wc < allowedCos;
                                   const bool worseSkew =
-                                      ws > st.skewBefore + 1e-12 && ws > options.maxSkewness;
+                                      ws > skewBefore + 1e-12 && ws > options.maxSkewness;
                                   st.undo = worseCos || worseSkew;
                               });
             undone.clear();
             backTo.clear();
+            {
+                std::size_t nUndo = 0;
+                for (label i : movers) nUndo += state[i].undo != 0;
+                undone.reserve(nUndo);
+                backTo.reserve(nUndo);
+            }
             for (std::size_t k = 0; k < movers.size(); ++k)
             {
                 PointState& st = state[movers[k]];
@@ -600,13 +601,14 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                 const label p = active[movers[k]];
                 backTo.push_back(moverBefore[k]);
                 // Retried with half the step; a point undone three times stays.
-                st.stepScale *= 0.5f;
-                st.frozen = st.stepScale < 0.2f;
+                ++st.halvings;
+                st.frozen = std::ldexp(1.0f, -st.halvings) < 0.2f;
                 undone.push_back(p);
             }
             if (undone.empty()) break;
             nUndoneNow += static_cast<label>(undone.size());
-            moveSafely(mesh, addr, undone, backTo, options.safe, geom);
+            // In place: every undone point is away from backTo (ascending, as the movers are).
+            moveSafelyInPlace(mesh, addr, undone, backTo, options.safe, geom);
             cellsAround(undone, changedCells);
         }
         // The figures must be those of the accepted positions for the next iteration.

@@ -352,6 +352,10 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         boundaryAsked.clear();
         if (doBoundary)
         {
+            // Sized once: doubling left the smaller buffers behind in the heap.
+            std::size_t nAsked = 0;
+            for (label p : movers) nAsked += addr.isBoundaryPoint[p] != 0;
+            boundaryAsked.reserve(nAsked);
             for (std::size_t k = 0; k < movers.size(); ++k)
             {
                 if (addr.isBoundaryPoint[movers[k]]) boundaryAsked.emplace_back(k, trial[k]);
@@ -406,6 +410,11 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                           });
         undoPoints.clear();
         undoTo.clear();
+        {
+            const std::size_t nUndo = std::size_t(std::count(undo.begin(), undo.end(), char(1)));
+            undoPoints.reserve(nUndo);
+            undoTo.reserve(nUndo);
+        }
         for (std::size_t k = 0; k < movers.size(); ++k)
         {
             if (!undo[k]) continue;
@@ -414,7 +423,10 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
             frozen[movers[k]] = options.freezeUndone;
         }
         const label nUndo = static_cast<label>(undoPoints.size());
-        if (nUndo > 0) moveSafely(mesh, addr, undoPoints, undoTo, options.safe, geom);
+        // In place: every undone point is away from its place before the move (ascending, as
+        // the movers are), and undoTo is not read again; no copy of the undone points and
+        // their targets is made (up to a third of the movers on the saw's first iteration).
+        if (nUndo > 0) moveSafelyInPlace(mesh, addr, undoPoints, undoTo, options.safe, geom);
         label nMoved = 0;
         for (std::size_t k = 0; k < movers.size(); ++k)
             nMoved += mesh.points[movers[k]] != before[k];
