@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <optional>
 #include <ostream>
+#include <sstream>
 
 #include <tbb/parallel_for.h>
 
@@ -469,6 +470,20 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
         for (const Patch& p : mesh.patches)
             info() << ' ' << p.name << " (" << p.type << ", " << p.size << ")";
         info() << '\n';
+    }
+    // The fidelity line alone is easily missed: points left off the surface are worth a
+    // warning (on OpenFOAM's motorBike 1632 of them said nothing once no point was released).
+    const ProjectionResult& d = res.distance;
+    if (d.nAboveTolerance > 0 && d.farthestPoint >= 0 && d.farthestPoint < mesh.nPoints())
+    {
+        const Point& far = mesh.points[d.farthestPoint];
+        std::ostringstream os;
+        os << "fitBoundary: " << d.nAboveTolerance << " of " << d.nBoundaryPoints
+           << " boundary points lie farther than " << fidelityTolerance
+           << " of the local cell size from the surface, the farthest " << d.maxRelativeDistance
+           << " of it, at (" << far.x() << ' ' << far.y() << ' ' << far.z()
+           << "): moving them onto it would leave cells invalid or beyond the quality bounds";
+        warning(os.str());
     }
     info() << "Boundary fitting done: max distance to the surface " << res.distance.maxDistance
            << " (" << res.distance.maxRelativeDistance << " of the local size), "

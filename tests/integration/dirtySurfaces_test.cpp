@@ -72,6 +72,21 @@ Judgement meshAndCheck(const fs::path& dir)
     const CommandResult mesher = run((binDir / "polyMesher").string() + " -case " + dir.string());
     EXPECT_EQ(mesher.status, 0) << mesher.output;
     if (mesher.status != 0) return j;
+    // Points the fitting left off the surface are warned of, and only then (the last fitting's
+    // fidelity line: a fitting may be run twice).
+    std::smatch m;
+    std::string last;
+    for (auto it = mesher.output.cbegin();
+         std::regex_search(it, mesher.output.cend(), m, std::regex("; ([0-9]+) points above 0.05"));
+         it = m[0].second)
+        last = m[1];
+    const bool warned = mesher.output.find("boundary points lie farther than") != std::string::npos;
+    if (!last.empty())
+    {
+        EXPECT_EQ(warned, last != "0") << mesher.output;
+    }
+    std::cout << "    points off the surface: " << (last.empty() ? "?" : last)
+              << (warned ? " (warned)" : "") << std::endl;
     const bool openFoam = fs::exists("/usr/bin/checkMesh");
     const CommandResult check =
         run(openFoam ? "WM_PROJECT_DIR=/usr/share/openfoam /usr/bin/checkMesh -case " + dir.string()
