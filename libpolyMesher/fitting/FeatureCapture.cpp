@@ -654,6 +654,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                       });
     MeshFeatureChains mc = findMeshChains(mesh, addr, fc, cellSize, pointRegions, co);
     std::vector<std::pair<label, Point>> splitTargets;
+    // The figures are worked out again once, after the merges and the splits: nothing in
+    // between reads them.
+    bool geomStale = false;
     if (options.openReflexNodes)
     {
         ReflexNodeResult rn =
@@ -667,7 +670,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
             // The per-point and per-face figures above stay valid: no point or face is
             // renumbered, the merged points are just no longer used.
             addr.rebuild(mesh);
-            geom.build(mesh, addr);
+            geomStale = true;
         }
     }
     // After the reflex nodes (which see each node point's faces as the dual made them).
@@ -699,6 +702,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
             addr.boundaryEnd += res.nSplitFaces;
             addr.rebuild(mesh);
             geom.build(mesh, addr);
+            geomStale = false;
             const label newNBF = addr.boundaryEnd - nI;
             std::vector<label> newRegion(newNBF, 0), newTriangle(newNBF, noLabel);
             for (label b = 0; b < nBF; ++b)
@@ -714,6 +718,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
             nBF = newNBF;
         }
     }
+    if (geomStale) geom.build(mesh, addr);
     res.nChains = mc.nCapturedCurves;
     for (std::size_t c = firstCrossingCurve; c < fc.curves.size(); ++c)
         res.nCrossingChains += !mc.chains[c].empty();

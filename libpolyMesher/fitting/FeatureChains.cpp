@@ -727,6 +727,7 @@ WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressin
     {
         std::vector<label>& chain = mc.chains[c];
         if (chain.size() < 3) continue;
+        const FeatureCurve& curve = curves.curves[c];
         std::vector<label> shortened{chain.front()};
         std::size_t i = 0;
         while (i + 1 < chain.size())
@@ -767,12 +768,11 @@ WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressin
                 for (std::size_t k = i + 1; k < bestJ; ++k)
                 {
                     double d;
-                    curves.curves[c].nearestParameter(mesh.points[chain[k]], d);
+                    curve.nearestParameter(mesh.points[chain[k]], d);
                     away = std::max(away, d);
                 }
                 // Where the curve turns near the chord (a rim, a fillet), the points cut out
                 // held it: only straight stretches are cut short.
-                const FeatureCurve& curve = curves.curves[c];
                 double d;
                 const double sp = curve.nearestParameter(mesh.points[p], d);
                 const double sq = curve.nearestParameter(mesh.points[q], d);
@@ -786,8 +786,7 @@ WrappedFaceSplits shortcutWrappedFaces(const PolyMesh& mesh, const MeshAddressin
                 if (!joined && !taken && detour && !flat)
                 {
                     const std::span<const label> cutOut(chain.data() + i + 1, bestJ - i - 1);
-                    if (curves.curves[c].concave ||
-                        concaveAtFace(mesh, addr, bestFace, p, q, cutOut, curve))
+                    if (curve.concave || concaveAtFace(mesh, addr, bestFace, p, q, cutOut, curve))
                     {
                         ++out.nConcaveLeft;
                     }

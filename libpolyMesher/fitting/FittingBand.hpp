@@ -56,7 +56,8 @@ struct FittingBand
     // a sixth of the peak on a sphere in a large box): releaseFaces keeps only the faces
     // between cells outside the band, with their owners and neighbours (those of the others
     // were 3 % of the saw's peak); restoreFaces puts the others back from the band, in their
-    // places and orientation. The patches stay as they are.
+    // places and orientation, and the band's boundary with its patches (the feature capture
+    // may have split faces there).
     void releaseFaces(PolyMesh& full);
     void restoreFaces(PolyMesh& full) const;
     // "point N" and "cell N" in a message about the band renumbered to the full mesh.

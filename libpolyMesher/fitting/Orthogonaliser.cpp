@@ -373,24 +373,17 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     // state is unchanged): it stays again, with no step worked out.
     std::vector<std::uint64_t> cellMoved((std::size_t(nC) + 63) / 64, 0);
     auto movedCell = [&](label c) { return (cellMoved[c >> 6] >> (c & 63)) & 1; };
-    auto pointWorst = [&](label p, double& wc, double& ws)
+    // The worst figures of p's cells, from the cells' figures given (now, or before the
+    // iteration).
+    auto pointWorst = [&](label p, const std::vector<double>& cellCos,
+                          const std::vector<double>& cellSkew, double& wc, double& ws)
     {
         wc = 1.0;
         ws = 0.0;
         for (label c : addr.pointCells[p])
         {
-            wc = std::min(wc, worstCos[c]);
-            ws = std::max(ws, worstSkew[c]);
-        }
-    };
-    auto pointWorstBefore = [&](label p, double& wc, double& ws)
-    {
-        wc = 1.0;
-        ws = 0.0;
-        for (label c : addr.pointCells[p])
-        {
-            wc = std::min(wc, worstCosBefore[c]);
-            ws = std::max(ws, worstSkewBefore[c]);
+            wc = std::min(wc, cellCos[c]);
+            ws = std::max(ws, cellSkew[c]);
         }
     };
     auto cellsAround = [&](const std::vector<label>& points, std::vector<label>& cells)
@@ -570,22 +563,22 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         for (int round = 0; round < 8; ++round)
         {
             cellWorst(mesh, addr, geom, changedCells, worstCos, worstSkew);
-            tbb::parallel_for(std::size_t(0), movers.size(),
-                              [&](std::size_t k)
-                              {
-                                  const label i = movers[k];
-                                  const label p = active[i];
-                                  PointState& st = state[i];
-                                  st.undo = 0;
-                                  if (mesh.points[p] == moverBefore[k]) return;
-                                  double wc, ws, cosBefore, skewBefore;
-                                  pointWorst(p, wc, ws);
-                                  pointWorstBefore(p, cosBefore, skewBefore);
-                                  const bool worseCos = wc < cosBefore - 1e-12 && wc < allowedCos;
-                                  const bool worseSkew =
-                                      ws > skewBefore + 1e-12 && ws > options.maxSkewness;
-                                  st.undo = worseCos || worseSkew;
-                              });
+            tbb::parallel_for(
+                std::size_t(0), movers.size(),
+                [&](std::size_t k)
+                {
+                    const label i = movers[k];
+                    const label p = active[i];
+                    PointState& st = state[i];
+                    st.undo = 0;
+                    if (mesh.points[p] == moverBefore[k]) return;
+                    double wc, ws, cosBefore, skewBefore;
+                    pointWorst(p, worstCos, worstSkew, wc, ws);
+                    pointWorst(p, worstCosBefore, worstSkewBefore, cosBefore, skewBefore);
+                    const bool worseCos = wc < cosBefore - 1e-12 && wc < allowedCos;
+                    const bool worseSkew = ws > skewBefore + 1e-12 && ws > options.maxSkewness;
+                    st.undo = worseCos || worseSkew;
+                });
             undone.clear();
             backTo.clear();
             {
@@ -602,7 +595,7 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                 backTo.push_back(moverBefore[k]);
                 // Retried with half the step; a point undone three times stays.
                 ++st.halvings;
-                st.frozen = std::ldexp(1.0f, -st.halvings) < 0.2f;
+                st.frozen = st.halvings >= 3; // its step below a fifth
                 undone.push_back(p);
             }
             if (undone.empty()) break;

@@ -65,7 +65,6 @@ struct MorphedTemplate
         mesh.faceZones = faceZones;
     }
 };
-
 } // namespace
 
 std::string failedChecksText(const MeshVerdict& v)

@@ -179,13 +179,11 @@ PolyMesh runMeshWorkflow(const std::filesystem::path& caseDir, const Dictionary&
         CheckedFitting fit =
             fitBoundaryChecked(mesh, nearest, fitOptions, meshDict.findDict("renameBoundary"));
         if (summary) summary->fittingRejected = fit.templateKept;
-        MeshVerdict fitted = std::move(fit.verdict);
-        verdict = std::move(fitted);
+        verdict = std::move(fit.verdict);
         stageFooter(timer);
         done = stopAfter.empty() ? "meshOptimisation" : stopAfter;
 
-        const bool fittedOk = !(summary && summary->fittingRejected);
-        if (layerDict && lastStage >= stageIndex("boundaryLayerGeneration") && fittedOk)
+        if (layersToCome && !fit.templateKept)
         {
             stageHeader("Boundary layers");
             timer.reset();

@@ -74,10 +74,10 @@ Judgement meshAndCheck(const fs::path& dir)
     if (mesher.status != 0) return j;
     // Points the fitting left off the surface are warned of, and only then (the last fitting's
     // fidelity line: a fitting may be run twice).
+    const std::regex above("; ([0-9]+) points above 0.05");
     std::smatch m;
     std::string last;
-    for (auto it = mesher.output.cbegin();
-         std::regex_search(it, mesher.output.cend(), m, std::regex("; ([0-9]+) points above 0.05"));
+    for (auto it = mesher.output.cbegin(); std::regex_search(it, mesher.output.cend(), m, above);
          it = m[0].second)
         last = m[1];
     const bool warned = mesher.output.find("boundary points lie farther than") != std::string::npos;
