@@ -22,6 +22,7 @@
 #include "surface/FeatureEdges.hpp"
 #include "surface/SurfaceEdges.hpp"
 #include "surface/SurfaceIntersections.hpp"
+#include "surface/SurfaceParts.hpp"
 
 namespace pm
 {
@@ -507,10 +508,12 @@ std::vector<signed char> outwardSigns(const PolyMesh& mesh, const TriSurface& s,
 // triangle's plane its visible half lies. With normals out of the mesh, a crossing is concave
 // where each visible half lies in front of the other's plane (the surface features' rule), so
 // a face votes concave when it lies in front of its partner triangle's plane, oriented by
-// the faces nearest to that triangle. nI: first boundary face; faceTriangle by boundary face.
+// the faces nearest to that triangle (or partSign, its part's, where none is). faceTriangle
+// by boundary face.
 std::vector<char> crossingConcavity(const PolyMesh& mesh, const TriSurface& s,
                                     const std::vector<IntersectionCurve>& crossings,
                                     const std::vector<label>& faceTriangle,
+                                    const std::vector<signed char>& partSign,
                                     const FittingGeometry& geom)
 {
     const label nI = mesh.nInternalFaces();
@@ -566,8 +569,10 @@ std::vector<char> crossingConcavity(const PolyMesh& mesh, const TriSurface& s,
             partner = st[0] == tt ? st[1] : st[0];
         }
         const label k = partner == noLabel ? noLabel : slotOf(partner);
-        if (k == noLabel || outward[k] == 0.0) continue;
-        const double side = (cf - onCurve).dot(s.areaNormal(partner)) * outward[k];
+        if (k == noLabel) continue;
+        // A partner whose visible half is a sliver has no face of its own: its part's way.
+        const double out = outward[k] != 0.0 ? outward[k] : double(partSign[partner]);
+        const double side = (cf - onCurve).dot(s.areaNormal(partner)) * out;
         vote[bestCurve] += side > 0 ? 1.0 : (side < 0 ? -1.0 : 0.0);
     }
     std::vector<char> concave(crossings.size(), 0);
@@ -622,19 +627,44 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     // The curves, and the chains of mesh edges that will follow them: the feature curves,
     // then the crossing curves (appended once the mesh has told which are concave). Their
     // concavity is seen from the mesh, whichever way the export's normals point.
-    FeatureCurves fc = featureCurves(s, sf.chains, outwardSigns(mesh, s, sf, faceTriangle, geom));
+    std::vector<signed char> partSign = outwardSigns(mesh, s, sf, faceTriangle, geom);
+    FeatureCurves fc = featureCurves(s, sf.chains, partSign);
     std::vector<label>().swap(sf.trianglePart); // not needed after the signs: a label a triangle
     std::size_t firstCrossingCurve = fc.curves.size();
     if (!crossings.curves.empty())
     {
         const std::size_t firstCrossingNode = fc.nodes.size();
-        appendCrossingCurves(fc, crossings.curves,
-                             crossingConcavity(mesh, s, crossings.curves, faceTriangle, geom));
+        appendCrossingCurves(
+            fc, crossings.curves,
+            crossingConcavity(mesh, s, crossings.curves, faceTriangle, partSign, geom));
         // The feature curves that pierce another part end at the crossing there.
         firstCrossingCurve =
             cutCurvesAtNodes(fc, firstCrossingCurve, firstCrossingNode, 1e-8 * s.bounds().mag());
         fc.nConcave = 0;
         for (const FeatureCurve& c : fc.curves) fc.nConcave += c.concave;
+        std::vector<signed char>().swap(partSign);
+    }
+    // A part's curves inside another part (an assembly's overlap: the buried end of a bolt,
+    // the edge of a wall the appendage passes through) are not on the union's boundary:
+    // followed, they pull the boundary points near the crossing into the solid.
+    if (surface.search())
+    {
+        const SurfaceParts parts(s, *surface.search());
+        if (parts.anyOverlap())
+        {
+            std::vector<char> drop(fc.curves.size(), 0);
+            tbb::parallel_for(std::size_t(0), firstCrossingCurve,
+                              [&](std::size_t c)
+                              {
+                                  const FeatureCurve& curve = fc.curves[c];
+                                  const Point x = curve.at(0.5 * curve.length());
+                                  const NearestHit h = surface.nearest(x);
+                                  drop[c] = h.hit() && parts.buried(x, parts.partOf(h.triangle));
+                              });
+            const std::size_t nDropped = dropCurves(fc, drop);
+            firstCrossingCurve -= nDropped;
+            res.nBuriedCurves = static_cast<label>(nDropped);
+        }
     }
     res.nCurves = static_cast<label>(fc.curves.size());
     res.nConcaveCurves = fc.nConcave;
@@ -979,6 +1009,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     if (res.nShallowCrossings > 0)
         info() << "; " << res.nShallowCrossings << " of those curves not followed: their parts "
                << "meet at less than the feature angle";
+    if (res.nBuriedCurves > 0)
+        info() << "; " << res.nBuriedCurves << " curves of a part inside another part (buried "
+               << "in the union) not followed";
     info() << '\n';
     info() << "    feature capture: time in moves " << std::fixed << std::setprecision(2)
            << oe.tMoves + ob.tMoves << " s, boundary relaxation " << oe.tRelax + ob.tRelax

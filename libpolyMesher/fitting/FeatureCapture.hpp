@@ -95,6 +95,7 @@ struct FeatureCaptureResult
     label nCrossingCurves = 0;         // curves where the surface crosses itself
     label nCrossingChains = 0;         // their pieces followed by a chain of mesh edges
     label nShallowCrossings = 0;       // of the curves, those not followed (a shallow crease)
+    label nBuriedCurves = 0;           // feature curves of a part inside another, not followed
     label nSlid = 0;                   // chain point moves along their curves (quality)
     label nReprojected = 0;            // boundary points around the chains put back on their region
     Point worstGaveUp = Point::Zero(); // the point farthest from its place among those

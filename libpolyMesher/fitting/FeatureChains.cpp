@@ -326,6 +326,41 @@ std::size_t cutCurvesAtNodes(FeatureCurves& fc, std::size_t nCurves, std::size_t
     return nOut;
 }
 
+std::size_t dropCurves(FeatureCurves& fc, const std::vector<char>& drop)
+{
+    const std::size_t nN = fc.nodes.size();
+    std::vector<char> used(nN, 0), ended(nN, 0);
+    for (std::size_t c = 0; c < fc.curves.size(); ++c)
+        for (label n : {fc.curves[c].startNode, fc.curves[c].endNode})
+            if (n != noLabel) (drop[c] ? ended : used)[n] = 1;
+    std::vector<label> newNode(nN, noLabel);
+    std::vector<Point> nodes;
+    std::vector<label> onSurface;
+    for (std::size_t n = 0; n < nN; ++n)
+    {
+        if (ended[n] && !used[n]) continue;
+        newNode[n] = static_cast<label>(nodes.size());
+        nodes.push_back(fc.nodes[n]);
+        if (n < fc.nodeSurfacePoint.size()) onSurface.push_back(fc.nodeSurfacePoint[n]);
+    }
+    std::vector<FeatureCurve> kept;
+    for (std::size_t c = 0; c < fc.curves.size(); ++c)
+    {
+        if (drop[c]) continue;
+        FeatureCurve& curve = fc.curves[c];
+        if (curve.startNode != noLabel) curve.startNode = newNode[curve.startNode];
+        if (curve.endNode != noLabel) curve.endNode = newNode[curve.endNode];
+        kept.push_back(std::move(curve));
+    }
+    const std::size_t nDropped = fc.curves.size() - kept.size();
+    fc.curves.swap(kept);
+    fc.nodes.swap(nodes);
+    fc.nodeSurfacePoint.swap(onSurface);
+    fc.nConcave = 0;
+    for (const FeatureCurve& c : fc.curves) fc.nConcave += c.concave;
+    return nDropped;
+}
+
 MeshFeatureChains findMeshChains(const PolyMesh& mesh, const MeshAddressing& addr,
                                  const FeatureCurves& fc, const std::vector<double>& size,
                                  const std::vector<unsigned char>& pointRegions,

@@ -73,6 +73,11 @@ std::size_t appendCrossingCurves(FeatureCurves& fc, const std::vector<Intersecti
 std::size_t cutCurvesAtNodes(FeatureCurves& fc, std::size_t nCurves, std::size_t firstNode,
                              double tol);
 
+// Takes out the curves flagged in drop (one flag per curve) and the nodes only they ended at,
+// renumbering the rest in order (the nodes on the surface stay first). Returns how many curves
+// went.
+std::size_t dropCurves(FeatureCurves& fc, const std::vector<char>& drop);
+
 struct FeatureChainOptions
 {
     double maxSnapDistance = 3.0; // node to mesh point, times the local size

@@ -1,7 +1,10 @@
 #include "workflow/ConcaveCornerPeel.hpp"
 
+#include "surface/SurfaceParts.hpp"
+
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <vector>
 
 namespace pm
@@ -17,8 +20,10 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
     for (const auto& tr : surface.triangles)
         volume += surface.points[tr[0]].dot(surface.points[tr[1]].cross(surface.points[tr[2]]));
     const double overall = volume < 0.0 ? -1.0 : 1.0;
-    return [&surface, &search, options, cornerCos, overall](const Point& p, const Vector& outward,
-                                                            double size)
+    // Overlapping parts: beyond one part's triangle may still be inside another part.
+    const auto parts = std::make_shared<const SurfaceParts>(surface, search);
+    return [&surface, &search, options, cornerCos, overall,
+            parts](const Point& p, const Vector& outward, double size)
     {
         const NearestHit h = search.nearest(p, 4.0 * size * size);
         if (!h.hit()) return false;
@@ -38,7 +43,7 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
         const Vector n = sign * unitNormal(h.triangle);
         const double bar = options.margin * size;
         if ((p - h.point).dot(n) <= bar) return false;
-        return search.anyWithinRadius(
+        const bool corner = search.anyWithinRadius(
             p, std::sqrt(h.distanceSqr) + options.reach * size,
             [&](label ti)
             {
@@ -46,6 +51,7 @@ BeyondSurface concaveCornerTest(const TriSurface& surface, const SurfaceSearch& 
                 return m.dot(n) < cornerCos &&
                        (p - surface.points[surface.triangles[ti][0]]).dot(m) > bar;
             });
+        return corner && !parts->inFluidOfOthers(p, parts->partOf(h.triangle));
     };
 }
 } // namespace pm

@@ -6,7 +6,9 @@
 // surface when it lies beyond the nearest triangle by more than a margin and also beyond
 // a nearby triangle whose plane turns by more than the corner angle. Beyond a flat face,
 // or next to a convex edge, the vertex keeps its cell: those are the cells the convex
-// feature capture works with.
+// feature capture works with. Where parts of an assembly overlap, a vertex beyond one part's
+// wall but inside another part that encloses fluid keeps its cell (surface/SurfaceParts):
+// that wall is buried in the union.
 #pragma once
 
 #include "morph/OutsidePeel.hpp"

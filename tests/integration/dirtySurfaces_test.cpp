@@ -11,6 +11,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "mesh/PolyMeshIO.hpp"
+#include "quality/MeshGeometry.hpp"
 #include "surface/SurfaceEdges.hpp"
 #include "surface/SurfaceIO.hpp"
 #include "surface/SurfacePrimitives.hpp"
@@ -62,6 +66,7 @@ struct Judgement
 {
     bool ok = false;
     double volume = -1, maxNonOrth = -1, maxSkewness = -1;
+    double fidelityMax = -1; // the last fitting's farthest boundary point, over the local size
     std::string log;
 };
 
@@ -80,6 +85,10 @@ Judgement meshAndCheck(const fs::path& dir)
     for (auto it = mesher.output.cbegin(); std::regex_search(it, mesher.output.cend(), m, above);
          it = m[0].second)
         last = m[1];
+    const std::regex farthest("distance to the surface / local size: max ([0-9.eE+-]+)");
+    for (auto it = mesher.output.cbegin(); std::regex_search(it, mesher.output.cend(), m, farthest);
+         it = m[0].second)
+        j.fidelityMax = std::stod(m[1]);
     const bool warned = mesher.output.find("boundary points lie farther than") != std::string::npos;
     if (!last.empty())
     {
@@ -215,7 +224,28 @@ TEST(DirtySurfaces, SelfIntersectingAppendage)
     appendSurface(s, makeBox(Point(0.7, 0.42, 0.38), Point(1.32, 0.62, 0.58), 2, "appendage"));
     const double outside = 0.32 * 0.2 * 0.2;
     const fs::path dir = writeCase("appendage", s, "maxCellSize 0.05;");
-    expectValid(meshAndCheck(dir), 1.0 + outside, 0.004);
+    const Judgement j = meshAndCheck(dir);
+    expectValid(j, 1.0 + outside, 0.004);
+    // Every boundary face lies on the union's surface: none inside either box by more than a
+    // quarter of the cell size. The walls each part has inside the other are not boundary: the
+    // concave-corner peel took them for the solid's corners and left cavities along them, up
+    // to 0.155 deep, whose points the fitting could not bring to the surface (145 points off,
+    // up to 4 local sizes), and the feature capture followed the edges buried in the body.
+    const PolyMesh mesh = readPolyMesh(dir / "constant" / "polyMesh");
+    const std::array<std::array<Point, 2>, 2> boxes = {
+        {{Point(0, 0, 0), Point(1, 1, 1)}, {Point(0.7, 0.42, 0.38), Point(1.32, 0.62, 0.58)}}};
+    double deepest = -1.0;
+    for (label f = mesh.nInternalFaces(); f < mesh.nFaces(); ++f)
+    {
+        Point c;
+        Vector area;
+        faceCentreAndArea(mesh, f, c, area);
+        for (const auto& [lo, hi] : boxes)
+            deepest = std::max(deepest, std::min((c - lo).minCoeff(), (hi - c).minCoeff()));
+    }
+    EXPECT_LT(deepest, 0.25 * 0.05);
+    EXPECT_GE(j.fidelityMax, 0.0);
+    EXPECT_LT(j.fidelityMax, 0.5);
     if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
