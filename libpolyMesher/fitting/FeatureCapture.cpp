@@ -652,6 +652,20 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
         const SurfaceParts parts(s, *surface.search());
         if (parts.anyOverlap())
         {
+            // Buried by less than half a cell (a copy exported twice, shifted a little) the
+            // curve is on the union's boundary as far as the mesh can tell: still followed
+            // (dropped there, the machined part shifted by 1e-3 of its size had 23 points
+            // off the surface instead of 17).
+            std::vector<double> sizes;
+            sizes.reserve(addr.boundaryPoints.size());
+            for (label p : addr.boundaryPoints) sizes.push_back(cellSize[p]);
+            double minDepth = 0.0;
+            if (!sizes.empty())
+            {
+                std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+                minDepth = 0.5 * sizes[sizes.size() / 2];
+            }
+            std::vector<double>().swap(sizes);
             std::vector<char> drop(fc.curves.size(), 0);
             tbb::parallel_for(std::size_t(0), firstCrossingCurve,
                               [&](std::size_t c)
@@ -659,7 +673,8 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                   const FeatureCurve& curve = fc.curves[c];
                                   const Point x = curve.at(0.5 * curve.length());
                                   const NearestHit h = surface.nearest(x);
-                                  drop[c] = h.hit() && parts.buried(x, parts.partOf(h.triangle));
+                                  drop[c] = h.hit() &&
+                                            parts.buried(x, parts.partOf(h.triangle), minDepth);
                               });
             const std::size_t nDropped = dropCurves(fc, drop);
             firstCrossingCurve -= nDropped;

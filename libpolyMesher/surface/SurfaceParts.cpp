@@ -19,7 +19,8 @@ label rootOf(std::vector<label>& parent, label t)
 }
 } // namespace
 
-SurfaceParts::SurfaceParts(const TriSurface& surface, const SurfaceSearch& search) : search_(search)
+SurfaceParts::SurfaceParts(const TriSurface& surface, const SurfaceSearch& search)
+    : search_(search), surface_(surface)
 {
     const label nT = surface.nTriangles();
     trianglePart_.resize(nT);
@@ -167,7 +168,7 @@ bool SurfaceParts::inFluidOfOthers(const Point& p, label near) const
     return inFluidPart;
 }
 
-bool SurfaceParts::buried(const Point& x, label own) const
+bool SurfaceParts::buried(const Point& x, label own, double minDepth) const
 {
     if (!anyOverlap_) return false;
     std::vector<label> inside;
@@ -182,12 +183,31 @@ bool SurfaceParts::buried(const Point& x, label own) const
         {
             // Parts touching face to face (a tower standing on a block): the tower's bottom
             // edges lie on the block's top, where the ray parity says either.
-            search_.trianglesWithinRadius(x, touchTolerance_, touching);
+            search_.trianglesWithinRadius(x, std::max(minDepth, touchTolerance_), touching);
             for (label& t : touching) t = trianglePart_[t];
             looked = true;
         }
         if (std::find(touching.begin(), touching.end(), q) == touching.end()) return true;
     }
     return false;
+}
+} // namespace pm
+
+namespace pm
+{
+std::vector<char> SurfaceParts::buriedTriangles() const
+{
+    std::vector<char> out(surface_.nTriangles(), 0);
+    if (!anyOverlap_) return out;
+    tbb::parallel_for(
+        label(0), surface_.nTriangles(),
+        [&](label t)
+        {
+            const auto& tr = surface_.triangles[t];
+            const Point c =
+                (surface_.points[tr[0]] + surface_.points[tr[1]] + surface_.points[tr[2]]) / 3.0;
+            out[t] = buried(c, trianglePart_[t]);
+        });
+    return out;
 }
 } // namespace pm

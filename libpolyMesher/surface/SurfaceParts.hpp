@@ -44,12 +44,16 @@ public:
     bool inFluidOfOthers(const Point& p, label near) const;
 
     // Is the point x of part `own`'s surface buried: inside another part of the same kind
-    // (two overlapping fluid parts, two overlapping bodies) or inside a solid one? On
-    // another part's surface (parts touching face to face) is not inside it.
-    bool buried(const Point& x, label own) const;
+    // (two overlapping fluid parts, two overlapping bodies) or inside a solid one? Within
+    // minDepth of that part's surface (parts touching face to face, a copy shifted by a
+    // fraction of the cell size) is not inside it; minDepth 0: on its surface within rounding.
+    bool buried(const Point& x, label own, double minDepth = 0.0) const;
+    // Per triangle, 1 where its centroid is buried (all 0 without overlaps). Parallel.
+    std::vector<char> buriedTriangles() const;
 
 private:
     const SurfaceSearch& search_;
+    const TriSurface& surface_;
     std::vector<label> trianglePart_;
     std::vector<char> closed_, fluid_;
     label nParts_ = 0;

@@ -1,6 +1,7 @@
 // surfaceCheck: reads a surface (the argument, or surfaceFile of system/meshDict) and
 // reports what is wrong with it: open and non-manifold edges, duplicate and degenerate
 // triangles, orientation disagreements, connected parts, self-intersections.
+#include <algorithm>
 #include <filesystem>
 
 #include "core/ArgList.hpp"
@@ -9,6 +10,8 @@
 #include "core/Log.hpp"
 #include "surface/SurfaceDiagnostics.hpp"
 #include "surface/SurfaceIO.hpp"
+#include "surface/SurfaceParts.hpp"
+#include "surface/SurfaceSearch.hpp"
 
 using namespace pm;
 namespace fs = std::filesystem;
@@ -42,6 +45,22 @@ int main(int argc, char** argv)
                           const SurfaceDiagnostics d = diagnoseSurface(s, options);
                           info() << '\n';
                           printDiagnostics(info(), d);
+                          if (d.connectedParts > 1)
+                          {
+                              // An assembly: which parts overlap, and how much of the surface
+                              // is buried inside the union (not boundary of the mesh).
+                              const SurfaceSearch search(s);
+                              const SurfaceParts parts(s, search);
+                              label nClosed = 0, nFluid = 0;
+                              for (label p = 0; p < parts.nParts(); ++p)
+                                  if (parts.closed(p)) ++nClosed, nFluid += parts.enclosesFluid(p);
+                              const std::vector<char> buried = parts.buriedTriangles();
+                              info() << "    closed parts                       : " << nClosed
+                                     << " (" << nFluid << " enclose fluid, " << nClosed - nFluid
+                                     << " nested solid)\n"
+                                     << "    triangles buried in other parts    : "
+                                     << std::count(buried.begin(), buried.end(), 1) << '\n';
+                          }
                           if (const auto out = a.option("writeProblems"))
                           {
                               TriSurface problems;
