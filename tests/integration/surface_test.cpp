@@ -17,6 +17,7 @@
 #include "surface/FeatureEdges.hpp"
 #include "surface/SurfaceDiagnostics.hpp"
 #include "surface/SurfaceIO.hpp"
+#include "surface/SurfacePrimitives.hpp"
 
 using namespace pm;
 namespace fs = std::filesystem;
@@ -542,4 +543,36 @@ TEST(SurfaceIntegration, malformedSurfaceStopsTheUtilitiesNamingFileAndPlace)
         for (const std::string& e : c.expected)
             EXPECT_NE(log.find(e), std::string::npos) << e << " in\n" << log;
     }
+}
+
+// An assembly: a box with an appendage stuck through its wall, and the same inside a far-field
+// box. surfaceCheck tells the closed parts (which enclose fluid, which are nested solid) and
+// how many triangles lie buried inside another part.
+TEST(SurfaceIntegration, surfaceCheckReportsAnAssemblysBuriedTriangles)
+{
+    const fs::path dir = scratch("assembly");
+    TriSurface s = makeBox(Point(0, 0, 0), Point(1, 1, 1), 4, "body");
+    appendSurface(s, makeBox(Point(0.7, 0.42, 0.38), Point(1.32, 0.62, 0.58), 2, "appendage"));
+    writeSurface(dir / "union.stl", s);
+    TriSurface external = makeBox(Point(-3, -3, -3), Point(3, 3, 3), 2, "farField");
+    appendSurface(external, s);
+    writeSurface(dir / "external.stl", external);
+    const fs::path tool = fs::path(PM_BIN_DIR) / "surfaceCheck";
+    int status = -1;
+    std::string log = run(tool.string() + " " + (dir / "union.stl").string(), &status);
+    EXPECT_EQ(status, 0) << log;
+    EXPECT_NE(log.find("closed parts                       : 2 (2 enclose fluid, 0 nested solid)"),
+              std::string::npos)
+        << log;
+    // The appendage's end and the four sides' halves inside the body, the body's wall
+    // inside the appendage: by their centroids.
+    const long buried = grabNumber(log, R"(triangles buried in other parts\s*:\s*(\d+))");
+    EXPECT_GT(buried, 8);
+    EXPECT_LT(buried, 40);
+    log = run(tool.string() + " " + (dir / "external.stl").string(), &status);
+    EXPECT_EQ(status, 0) << log;
+    EXPECT_NE(log.find("closed parts                       : 3 (1 enclose fluid, 2 nested solid)"),
+              std::string::npos)
+        << log;
+    EXPECT_EQ(grabNumber(log, R"(triangles buried in other parts\s*:\s*(\d+))"), buried);
 }
