@@ -9,6 +9,9 @@
 #include <sstream>
 
 #include <tbb/parallel_for.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
@@ -138,6 +141,8 @@ void fitPoints(PolyMesh& mesh, label& boundaryEnd, std::vector<char> fixed,
         logStep("feature capture", mesh, addr, geom, t, statsCache);
     }
 
+    // Only the untangler's few bad cells read a point's neighbours from here on.
+    addr.releaseNearRows();
     for (int cycle = 0; cycle < options.nOptimisationCycles; ++cycle)
     {
         t.reset();
@@ -369,6 +374,15 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
             if (f >= mesh.nInternalFaces()) options.features.splitWrappedFaces = false;
     BoundaryFitterResult res;
     Timer total;
+#ifdef __GLIBC__
+    // The steps take and give back arrays of tens to hundreds of MB each. glibc raises its
+    // mmap threshold to the size of a freed mapping (up to 32 MiB), so the arrays below it
+    // go to the heap, whose freed pages stay resident: 230 MB of the saw's peak (the
+    // smoothing's). A fixed threshold gives every array of 4 MiB or more back when freed;
+    // the free heap the earlier stages left (about 90 MB on the saw) goes back now.
+    mallopt(M_MMAP_THRESHOLD, 4 << 20);
+    malloc_trim(0);
+#endif
     info() << "Boundary fitting: " << mesh.nCells() << " cells, " << mesh.nFaces() << " faces ("
            << mesh.nBoundaryFaces() << " boundary), " << mesh.nPoints() << " points\n";
     std::optional<FittingBand> band;
@@ -405,6 +419,9 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
     {
         band->releaseFaces(mesh);
         band->releasePoints(mesh);
+#ifdef __GLIBC__
+        malloc_trim(0); // the full mesh's arrays held before the release, in the heap
+#endif
         {
             PointJournal templ(band->mesh.nPoints());
             fitPoints(

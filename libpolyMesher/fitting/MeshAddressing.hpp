@@ -116,6 +116,10 @@ struct MeshAddressing
     explicit MeshAddressing(const PolyMesh& mesh, label boundaryEnd = -1);
     // Built again from mesh after an edit of its faces (ReflexNodes), same boundaryEnd.
     void rebuild(const PolyMesh& mesh);
+    // The stored rows of pointPoints given up (every row is then worked out when asked
+    // for, the same numbers): once the projection and the feature capture, which walk them,
+    // are done, they were 43 MB of the saw's peak (the smoothing and the orthogonaliser).
+    void releaseNearRows() { pointPoints.near = SparseCsrList{}; }
     // Index of p in boundaryPoints, noLabel if p is not a boundary point.
     label boundarySlot(label p) const { return pointBoundaryFaces.slot(p); }
     // pointPoints refers to the members above.

@@ -122,14 +122,15 @@ bool faceHasPoint(const PolyMesh& mesh, label f, label p)
 // boundary edges, as the side faces of prism layers to come) and weight
 // are worked out where a point asks for them, from the geometry of the last update: a
 // table of them for every face around the moving points was the fitting's memory peak on
-// a sphere in a large box. Built once per call.
+// a sphere in a large box. So are the point's faces (from its cells' faces): a list of
+// them per moving point was 100 MB of the saw's peak, the orthogonaliser's first iteration
+// (the look-up costs about a fifth more of its time: 8.8 -> 10.5 s, scaled singleOrifice).
 struct IdealPlanes
 {
-    // Per moving point: its faces. Their labels, not slots in a list of the faces around the
-    // moving points (that list was 4 bytes a face more at the orthogonaliser's peak).
-    CsrList pointFaces;
     const PolyMesh* mesh = nullptr;
-    const FittingGeometry* geom = nullptr; // the figures, at the last update
+    const MeshAddressing* addressing = nullptr;
+    const std::vector<label>* moving = nullptr; // the moving points
+    const FittingGeometry* geom = nullptr;      // the figures, at the last update
     double badFaceWeight = 0.0;
 
     // Boundary edges of the moving boundary points, when they count (edgeWeight > 0): per
@@ -144,7 +145,7 @@ struct IdealPlanes
 
     IdealPlanes(const PolyMesh& m, const MeshAddressing& addr, const std::vector<label>& points,
                 double weightOfEdges, const NearestSurface* surface)
-        : mesh(&m), edgeWeight(weightOfEdges)
+        : mesh(&m), addressing(&addr), moving(&points), edgeWeight(weightOfEdges)
     {
         // Boundary points off the surface (the projection could not place them), by their
         // slot in addr.boundaryPoints: their edges do not count, since turning an edge
@@ -208,35 +209,19 @@ struct IdealPlanes
         {
             pointEdges.offsets.assign(points.size() + 1, 0);
         }
-        // Each face of a point once: from its owner cell, which holds the point too. Counted,
-        // then listed, per point in parallel (in the order of one pass).
-        auto forFacesOf = [&](label p, const auto& fn)
+    }
+
+    // Each face of point p once: from its owner cell, which holds the point too (in the
+    // order of the cells, then of their faces).
+    template <class Fn> void forFacesOf(label p, const Fn& fn) const
+    {
+        for (label c : addressing->pointCells[p])
         {
-            for (label c : addr.pointCells[p])
+            for (label f : addressing->cellFaces[c])
             {
-                for (label f : addr.cellFaces[c])
-                {
-                    if (m.owner[f] == c && faceHasPoint(m, f, p)) fn(f);
-                }
+                if (mesh->owner[f] == c && faceHasPoint(*mesh, f, p)) fn(f);
             }
-        };
-        pointFaces.offsets.assign(points.size() + 1, 0);
-        tbb::parallel_for(std::size_t(0), points.size(),
-                          [&](std::size_t i)
-                          {
-                              label n = 0;
-                              forFacesOf(points[i], [&](label) { ++n; });
-                              pointFaces.offsets[i + 1] = n;
-                          });
-        for (std::size_t i = 0; i < points.size(); ++i)
-            pointFaces.offsets[i + 1] += pointFaces.offsets[i];
-        pointFaces.list.resize(pointFaces.offsets.back());
-        tbb::parallel_for(std::size_t(0), points.size(),
-                          [&](std::size_t i)
-                          {
-                              label k = pointFaces.offsets[i];
-                              forFacesOf(points[i], [&](label f) { pointFaces.list[k++] = f; });
-                          });
+        }
     }
 
     void update(const FittingGeometry& g, double weightOfBadFaces)
@@ -273,14 +258,15 @@ struct IdealPlanes
     {
         Vector sum = Vector::Zero();
         double wSum = 0.0;
-        for (label f : pointFaces[static_cast<label>(i)])
-        {
-            Vector normal;
-            double weight;
-            plane(f, normal, weight);
-            sum -= weight * ((x - geom->faceCentre(f)).dot(normal)) * normal;
-            wSum += weight;
-        }
+        forFacesOf((*moving)[i],
+                   [&](label f)
+                   {
+                       Vector normal;
+                       double weight;
+                       plane(f, normal, weight);
+                       sum -= weight * ((x - geom->faceCentre(f)).dot(normal)) * normal;
+                       wSum += weight;
+                   });
         // A boundary edge stands for the side faces of the prism layers to come: its ideal
         // line (in the surface) is normal to the line joining its two faces' centres.
         for (label k = pointEdges.offsets[i]; k < pointEdges.offsets[i + 1]; ++k)

@@ -427,6 +427,9 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         // the movers are), and undoTo is not read again; no copy of the undone points and
         // their targets is made (up to a third of the movers on the saw's first iteration).
         if (nUndo > 0) moveSafelyInPlace(mesh, addr, undoPoints, undoTo, options.safe, geom);
+        // Given back, not kept for the next iteration: the first one's (a third of the movers
+        // on the saw) were held through the second's trial positions and moves.
+        std::vector<Point>().swap(undoTo);
         label nMoved = 0;
         for (std::size_t k = 0; k < movers.size(); ++k)
             nMoved += mesh.points[movers[k]] != before[k];
