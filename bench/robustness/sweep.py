@@ -179,9 +179,10 @@ def run(cmd, log, timeout=None, env=None):
     return rc, time.time() - t0, open(log, errors="replace").read()
 
 
-def figure(text, pattern, cast=float):
-    m = re.search(pattern, text)
-    return cast(m.group(1)) if m else None
+def figure(text, pattern, cast=float, last=False):
+    """The first match's group (the last one's with last=True)."""
+    found = re.findall(pattern, text)
+    return cast(found[-1] if last else found[0]) if found else None
 
 
 def failedChecks(text):
@@ -242,9 +243,10 @@ def sweepOne(c, binDir, work, timeout):
     mesher = ["/usr/bin/time", "-v", os.path.join(binDir, "polyMesher"), "-case", caseDir]
     rc, wall, log = run(mesher, os.path.join(caseDir, "log.polyMesher"), timeout=timeout)
     row["time"] = wall
-    # Fidelity: boundary points farther from the surface than 5 % of their local size.
-    row["offSurface"] = figure(log, r"fidelity: .*?; (\d+) points above", int)
-    row["maxOff"] = figure(log, r"fidelity: .*?local size: max ([0-9.eE+-]+)")
+    # Fidelity: boundary points farther from the surface than 5 % of their local size, of the
+    # mesh written (a fitting that fails checkMesh is run again: its fidelity line comes last).
+    row["offSurface"] = figure(log, r"fidelity: .*?; (\d+) points above", int, last=True)
+    row["maxOff"] = figure(log, r"fidelity: .*?local size: max ([0-9.eE+-]+)", last=True)
     row["rssMiB"] = (figure(log, r"Maximum resident set size \(kbytes\): (\d+)", int) or 0) / 1024
     if rc != 0:
         fatal = re.search(r"FOAM FATAL ERROR:?\s*\n?(.*)", log)

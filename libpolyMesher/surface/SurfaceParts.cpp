@@ -58,43 +58,67 @@ SurfaceParts::SurfaceParts(const TriSurface& surface, const SurfaceSearch& searc
     touchTolerance_ = 1e-6 * box.mag();
     if (nClosed < 2) return;
 
-    // Up to eight corners of each closed part's triangles, spread over its list: the part is
-    // inside another when most of them are.
-    constexpr int nSamples = 8;
-    std::vector<std::vector<label>> firstTriangles(nParts_);
-    for (label t = 0; t < nT; ++t) firstTriangles[trianglePart_[t]].push_back(t);
+    // Up to sixteen corners of each closed part's triangles, spread over its list: the part is
+    // inside another when most of them are. A corner on the other part's surface (a door
+    // flush with the room's wall, a block standing on the floor) tells nothing about it.
+    constexpr int nSamples = 16;
+    std::vector<std::vector<label>> partTriangles(nParts_);
+    for (label t = 0; t < nT; ++t) partTriangles[trianglePart_[t]].push_back(t);
     std::vector<std::vector<label>> containers(nParts_);
     tbb::parallel_for(label(0), nParts_,
                       [&](label p)
                       {
                           if (!closed_[p]) return;
-                          const std::vector<label>& tris = firstTriangles[p];
+                          const std::vector<label>& tris = partTriangles[p];
                           const int n =
                               static_cast<int>(std::min<std::size_t>(nSamples, tris.size()));
-                          std::vector<label> inside;
-                          std::vector<std::pair<label, int>> votes;
+                          std::vector<label> inside, near;
+                          std::vector<std::pair<label, int>> votes; // (part, +1 in, -1 on it)
                           for (int k = 0; k < n; ++k)
                           {
                               const label t = tris[(tris.size() * k) / n];
                               const Point& x = surface.points[surface.triangles[t][k % 3]];
                               inside.clear();
                               partsContaining(x, inside);
+                              near.clear();
+                              search.trianglesWithinRadius(x, touchTolerance_, near);
+                              for (label& tn : near) tn = trianglePart_[tn];
+                              std::sort(near.begin(), near.end());
+                              near.erase(std::unique(near.begin(), near.end()), near.end());
+                              for (label q : near)
+                                  if (q != p) votes.emplace_back(q, -1);
                               for (label q : inside)
-                                  if (q != p) votes.emplace_back(q, 1);
+                                  if (q != p && !std::binary_search(near.begin(), near.end(), q))
+                                      votes.emplace_back(q, 1);
                           }
                           std::sort(votes.begin(), votes.end());
                           for (std::size_t i = 0; i < votes.size();)
                           {
                               std::size_t j = i;
-                              while (j < votes.size() && votes[j].first == votes[i].first) ++j;
-                              if (2 * static_cast<int>(j - i) > n)
-                                  containers[p].push_back(votes[i].first);
+                              int in = 0, on = 0;
+                              for (; j < votes.size() && votes[j].first == votes[i].first; ++j)
+                                  (votes[j].second > 0 ? in : on) += 1;
+                              if (2 * in > n - on) containers[p].push_back(votes[i].first);
                               i = j;
                           }
                       });
+    // Two parts each mostly inside the other are one part exported twice: neither contains.
+    std::vector<std::vector<label>> strict(nParts_);
     for (label p = 0; p < nParts_; ++p)
+        for (label q : containers[p])
+            if (!std::binary_search(containers[q].begin(), containers[q].end(), p))
+                strict[p].push_back(q);
+    // Outermost first: a part inside a fluid one is solid (a body in the far-field box, and
+    // a body mostly inside another body, as a hub in its housing); one inside solid parts
+    // only encloses fluid.
+    std::vector<label> order(nParts_);
+    std::iota(order.begin(), order.end(), label(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](label a, label b) { return strict[a].size() < strict[b].size(); });
+    for (label p : order)
     {
-        fluid_[p] = containers[p].size() % 2 == 0;
+        fluid_[p] = std::none_of(strict[p].begin(), strict[p].end(),
+                                 [&](label q) { return fluid_[q] != 0; });
         if (closed_[p] && !containers[p].empty()) anyOverlap_ = true;
     }
     // Partial overlaps (most corners outside, some inside) count too.

@@ -7,9 +7,10 @@
 // boundary (the concave-corner peel made cavities along them, the feature capture pulled
 // points onto their edges).
 // Which parts enclose fluid is told by nesting: a part inside no other encloses fluid (the
-// far-field box, a duct, each part of an assembly meshed inside); one inside it is solid
-// (a body in the box), one inside that fluid again. Open parts (a baffle, a sheet) enclose
-// nothing and are never tested.
+// far-field box, a duct, each part of an assembly meshed inside); one inside a fluid part is
+// solid (a body in the box, a hub mostly inside its housing in that box); one inside solid
+// parts only encloses fluid. Open parts (a baffle, a sheet) enclose nothing and are never
+// tested.
 #pragma once
 
 #include <vector>
@@ -29,7 +30,7 @@ public:
     label partOf(label triangle) const { return trianglePart_[triangle]; }
     // Closed enough to have an inside (at most 2 % of its edges open).
     bool closed(label part) const { return closed_[part] != 0; }
-    // The closed part encloses fluid (nested in an even number of other closed parts).
+    // The closed part encloses fluid (inside no closed part that encloses fluid).
     bool enclosesFluid(label part) const { return fluid_[part] != 0; }
     // Some closed part other than `part` overlaps another closed part's inside: only then
     // can a point be inside another part, and the tests below do any work.

@@ -135,3 +135,26 @@ TEST(SurfaceParts, PartsTouchingFaceToFaceBuryNoEdge)
     EXPECT_FALSE(parts.buried(Point(0.4, 0.27, 0.5), tower));
     EXPECT_FALSE(parts.buried(Point(0.4, 0.27, 0.7), tower));
 }
+
+TEST(SurfaceParts, AHubMostlyInsideItsHousingIsSolid)
+{
+    // In a far-field box, a hub two thirds inside its housing: inside a fluid part (the box)
+    // and a solid one, it is solid (by nesting depth alone it would enclose fluid).
+    TriSurface s = makeBox(Point(-3, -3, -3), Point(3, 3, 3), 2, "farField");
+    appendSurface(s, makeBox(Point(-1, -1, -1), Point(1, 1, 1), 3, "housing"));
+    appendSurface(s, makeBox(Point(0.3, -0.2, -0.2), Point(1.3, 0.2, 0.2), 3, "hub"));
+    const SurfaceSearch search(s);
+    const SurfaceParts parts(s, search);
+    ASSERT_EQ(parts.nParts(), 3);
+    const label box = partAt(search, parts, Point(3, 0, 0));
+    const label housing = partAt(search, parts, Point(0, 0, -1));
+    const label hub = partAt(search, parts, Point(1.3, 0, 0));
+    EXPECT_TRUE(parts.enclosesFluid(box));
+    EXPECT_FALSE(parts.enclosesFluid(housing));
+    EXPECT_FALSE(parts.enclosesFluid(hub));
+    // Inside the hub where it stands out of the housing: solid.
+    EXPECT_FALSE(parts.inFluidOfOthers(Point(1.2, 0, 0), hub));
+    // The hub's end inside the housing is buried, its end outside is not.
+    EXPECT_TRUE(parts.buried(Point(0.3, 0, 0), hub));
+    EXPECT_FALSE(parts.buried(Point(1.3, 0, 0), hub));
+}
