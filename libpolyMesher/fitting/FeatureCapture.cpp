@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <tuple>
 #include <unordered_map>
 
@@ -38,12 +39,15 @@ namespace
 
 SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
 {
+    return surfaceFeatures(surface, SurfaceEdges(surface), featureAngle);
+}
+
+SurfaceFeatures surfaceFeatures(const TriSurface& surface, const SurfaceEdges& se,
+                                double featureAngle)
+{
     SurfaceFeatures sf;
     FeatureEdgeOptions fo;
     fo.featureAngle = featureAngle;
-    // One edge table for the features, the regions and the parts: sorting a large surface's
-    // sides is the costly part of each.
-    const SurfaceEdges se(surface);
     const FeatureEdges fe = findFeatureEdges(surface, se, fo);
     sf.edges = fe.edges;
     sf.corners = fe.corners;
@@ -587,7 +591,16 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
 {
     FeatureCaptureResult res;
     const TriSurface& s = surface.surface();
-    SurfaceFeatures sf = surfaceFeatures(s, options.featureAngle);
+    // One edge table for the features, the regions and the parts (sorting a large surface's
+    // sides is the costly part of each), given back once they are known.
+    std::optional<SurfaceParts> parts;
+    SurfaceFeatures sf;
+    {
+        const SurfaceEdges edges(s);
+        sf = surfaceFeatures(s, edges, options.featureAngle);
+        // Which parts overlap, for the curves buried in another part (below).
+        if (surface.search()) parts.emplace(s, *surface.search(), edges);
+    }
     res.nFeatureEdges = static_cast<label>(sf.edges.size());
     res.nCorners = static_cast<label>(sf.corners.size());
     res.nRegions = sf.nRegions;
@@ -642,30 +655,29 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
             cutCurvesAtNodes(fc, firstCrossingCurve, firstCrossingNode, 1e-8 * s.bounds().mag());
         fc.nConcave = 0;
         for (const FeatureCurve& c : fc.curves) fc.nConcave += c.concave;
-        std::vector<signed char>().swap(partSign);
     }
+    std::vector<signed char>().swap(partSign);
     // A part's curves inside another part (an assembly's overlap: the buried end of a bolt,
     // the edge of a wall the appendage passes through) are not on the union's boundary:
     // followed, they pull the boundary points near the crossing into the solid.
-    if (surface.search())
+    if (parts && parts->anyOverlap())
     {
-        const SurfaceParts parts(s, *surface.search());
-        if (parts.anyOverlap())
+        // Buried by less than half a cell (a copy exported twice, shifted a little) the
+        // curve is on the union's boundary as far as the mesh can tell: still followed
+        // (dropped there, the machined part shifted by 1e-3 of its size had 23 points
+        // off the surface instead of 17). Half the median boundary cell size.
+        double minDepth = 0.0;
         {
-            // Buried by less than half a cell (a copy exported twice, shifted a little) the
-            // curve is on the union's boundary as far as the mesh can tell: still followed
-            // (dropped there, the machined part shifted by 1e-3 of its size had 23 points
-            // off the surface instead of 17).
             std::vector<double> sizes;
             sizes.reserve(addr.boundaryPoints.size());
             for (label p : addr.boundaryPoints) sizes.push_back(cellSize[p]);
-            double minDepth = 0.0;
             if (!sizes.empty())
             {
                 std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
                 minDepth = 0.5 * sizes[sizes.size() / 2];
             }
-            std::vector<double>().swap(sizes);
+        }
+        {
             std::vector<char> drop(fc.curves.size(), 0);
             tbb::parallel_for(std::size_t(0), firstCrossingCurve,
                               [&](std::size_t c)
@@ -674,13 +686,14 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
                                   const Point x = curve.at(0.5 * curve.length());
                                   const NearestHit h = surface.nearest(x);
                                   drop[c] = h.hit() &&
-                                            parts.buried(x, parts.partOf(h.triangle), minDepth);
+                                            parts->buried(x, parts->partOf(h.triangle), minDepth);
                               });
             const std::size_t nDropped = dropCurves(fc, drop);
             firstCrossingCurve -= nDropped;
             res.nBuriedCurves = static_cast<label>(nDropped);
         }
     }
+    parts.reset();
     res.nCurves = static_cast<label>(fc.curves.size());
     res.nConcaveCurves = fc.nConcave;
     std::vector<unsigned char> pointRegions(mesh.nPoints(), 0);

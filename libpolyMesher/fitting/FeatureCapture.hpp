@@ -34,6 +34,7 @@
 #include "fitting/QualityGuard.hpp"
 #include "fitting/ReflexNodes.hpp"
 #include "fitting/SafeMove.hpp"
+#include "surface/SurfaceEdges.hpp"
 
 namespace pm
 {
@@ -133,4 +134,7 @@ struct SurfaceFeatures
     label nParts = 0;
 };
 SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle);
+// The same from the surface's edge table, built once by the caller for other uses too.
+SurfaceFeatures surfaceFeatures(const TriSurface& surface, const SurfaceEdges& edges,
+                                double featureAngle);
 } // namespace pm

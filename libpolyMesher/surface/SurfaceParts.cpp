@@ -20,12 +20,17 @@ label rootOf(std::vector<label>& parent, label t)
 } // namespace
 
 SurfaceParts::SurfaceParts(const TriSurface& surface, const SurfaceSearch& search)
+    : SurfaceParts(surface, search, SurfaceEdges(surface))
+{
+}
+
+SurfaceParts::SurfaceParts(const TriSurface& surface, const SurfaceSearch& search,
+                           const SurfaceEdges& edges)
     : search_(search), surface_(surface)
 {
     const label nT = surface.nTriangles();
     trianglePart_.resize(nT);
     std::iota(trianglePart_.begin(), trianglePart_.end(), label(0));
-    const SurfaceEdges edges(surface);
     for (label e = 0; e < edges.nEdges(); ++e)
         for (const label* f = edges.facesBegin(e) + 1; f < edges.facesEnd(e); ++f)
         {
@@ -215,10 +220,7 @@ bool SurfaceParts::buried(const Point& x, label own, double minDepth) const
     }
     return false;
 }
-} // namespace pm
 
-namespace pm
-{
 std::vector<char> SurfaceParts::buriedTriangles() const
 {
     std::vector<char> out(surface_.nTriangles(), 0);

@@ -15,6 +15,7 @@
 
 #include <vector>
 
+#include "surface/SurfaceEdges.hpp"
 #include "surface/SurfaceSearch.hpp"
 #include "surface/TriSurface.hpp"
 
@@ -25,6 +26,8 @@ class SurfaceParts
 public:
     // search must be of surface; both must outlive this.
     SurfaceParts(const TriSurface& surface, const SurfaceSearch& search);
+    // The same from the surface's edge table (the feature edges sort the same sides).
+    SurfaceParts(const TriSurface& surface, const SurfaceSearch& search, const SurfaceEdges& edges);
 
     label nParts() const { return nParts_; }
     label partOf(label triangle) const { return trianglePart_[triangle]; }
