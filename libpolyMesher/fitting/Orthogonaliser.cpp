@@ -212,14 +212,22 @@ struct IdealPlanes
     }
 
     // Each face of point p once: from its owner cell, which holds the point too (in the
-    // order of the cells, then of their faces).
+    // order of the cells, then of their faces). An internal face of p has both its cells
+    // among p's: the faces whose neighbour is not are passed over before their points are
+    // read (the look-up was most of the orthogonaliser's own time).
     template <class Fn> void forFacesOf(label p, const Fn& fn) const
     {
-        for (label c : addressing->pointCells[p])
+        const auto cellsOfP = addressing->pointCells[p];
+        const label nI = mesh->nInternalFaces();
+        for (label c : cellsOfP)
         {
             for (label f : addressing->cellFaces[c])
             {
-                if (mesh->owner[f] == c && faceHasPoint(*mesh, f, p)) fn(f);
+                if (mesh->owner[f] != c) continue;
+                if (f < nI && std::find(cellsOfP.begin(), cellsOfP.end(), mesh->neighbour[f]) ==
+                                  cellsOfP.end())
+                    continue;
+                if (faceHasPoint(*mesh, f, p)) fn(f);
             }
         }
     }
