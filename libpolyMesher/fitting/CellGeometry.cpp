@@ -460,6 +460,10 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
     for (label f0 = 0; f0 < nF; f0 += chunk)
     {
         const label n = std::min(chunk, nF - f0);
+        // Only the maximum is kept: a face's skewness is worked out in full only where it
+        // can pass that of the chunks before (the same maximum, the loops over the points
+        // of most faces skipped).
+        const double skewFloor = maxSkew;
         tbb::parallel_for(label(0), n,
                           [&](label i)
                           {
@@ -472,12 +476,13 @@ MeshStats meshStats(const PolyMesh& mesh, const MeshAddressing& addr, const Fitt
                                   const Point& cn = shapes[mesh.neighbour[f]].centre;
                                   const Vector d = cn - cp;
                                   cosine[i] = d.dot(sf) / (d.norm() * sf.norm() + ROOTVSMALL);
-                                  skewness[i] = faceSkewness(mesh, mesh.points, f, cf, sf, cp, &cn);
+                                  skewness[i] = faceSkewnessAbove(mesh, mesh.points, f, cf, sf, cp,
+                                                                  &cn, skewFloor);
                               }
                               else
                               {
-                                  skewness[i] =
-                                      faceSkewness(mesh, mesh.points, f, cf, sf, cp, nullptr);
+                                  skewness[i] = faceSkewnessAbove(mesh, mesh.points, f, cf, sf, cp,
+                                                                  nullptr, skewFloor);
                               }
                           });
         for (label i = 0; i < n && f0 + i < nI; ++i)
