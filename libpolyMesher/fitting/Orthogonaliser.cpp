@@ -367,6 +367,8 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
     // state is unchanged): it stays again, with no step worked out.
     std::vector<std::uint64_t> cellMoved((std::size_t(nC) + 63) / 64, 0);
     auto movedCell = [&](label c) { return (cellMoved[c >> 6] >> (c & 63)) & 1; };
+    // The cells changed in an undo round after the first (a bit per cell, clear between them).
+    std::vector<std::uint64_t> roundCell((std::size_t(nC) + 63) / 64, 0);
     // The worst figures of p's cells, from the cells' figures given (now, or before the
     // iteration).
     auto pointWorst = [&](label p, const std::vector<double>& cellCos,
@@ -557,6 +559,12 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
         for (int round = 0; round < 8; ++round)
         {
             cellWorst(mesh, addr, geom, changedCells, worstCos, worstSkew);
+            // After the first round only the cells around the points undone in the round
+            // before changed: a mover with none of them has the figures, and so the verdict,
+            // of the round before (kept: had it been undone, its cells would be among them).
+            const bool later = round > 0;
+            if (later)
+                for (label c : changedCells) roundCell[c >> 6] |= std::uint64_t(1) << (c & 63);
             tbb::parallel_for(
                 std::size_t(0), movers.size(),
                 [&](std::size_t k)
@@ -566,6 +574,13 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                     PointState& st = state[i];
                     st.undo = 0;
                     if (mesh.points[p] == moverBefore[k]) return;
+                    if (later)
+                    {
+                        bool near = false;
+                        for (label c : addr.pointCells[p])
+                            near |= (roundCell[c >> 6] >> (c & 63)) & 1;
+                        if (!near) return;
+                    }
                     double wc, ws, cosBefore, skewBefore;
                     pointWorst(p, worstCos, worstSkew, wc, ws);
                     pointWorst(p, worstCosBefore, worstSkewBefore, cosBefore, skewBefore);
@@ -592,6 +607,8 @@ OrthogonaliserResult orthogonalise(PolyMesh& mesh, const MeshAddressing& addr,
                 st.frozen = st.halvings >= 3; // its step below a fifth
                 undone.push_back(p);
             }
+            if (later)
+                for (label c : changedCells) roundCell[c >> 6] = 0;
             if (undone.empty()) break;
             nUndoneNow += static_cast<label>(undone.size());
             // In place: every undone point is away from backTo (ascending, as the movers are).
