@@ -452,6 +452,123 @@ MoveOutcome moveOntoTargets(PolyMesh& mesh, const MeshAddressing& addr,
     return out;
 }
 
+// Along a concave curve the chain may zigzag across it: two chain points next to each other,
+// one on either wall, whose nearest places on the curve come in the wrong order (cut cube: at
+// (0 0 0)-(1 0 0) a pair that snapTargets then put 0.006 apart, with cells of 0.05). Snapped,
+// their edge lies along the curve while the faces round it were across it, and a cell round it
+// turns inside out (SafeMove refused both points whatever the step: 3 of the curve's 39
+// samples stayed off mesh edges). Such a pair is merged into one point (an edge merge, as at
+// the reflex nodes): the point nearer the curve is kept, at its place, half way, or at the
+// other's, whichever keeps the cells round both valid (tet quality at least
+// min(minTetQuality, before)), and the chain loses the other. Node points, fixed points and
+// the pairs next to a node where a concave curve meets a convex one are never merged.
+std::vector<EdgeMerge> mergeCrowdedConcaveChainPoints(PolyMesh& mesh, const MeshAddressing& addr,
+                                                      const FeatureCurves& fc,
+                                                      MeshFeatureChains& mc,
+                                                      const std::vector<char>& fixed,
+                                                      double minTetQuality, FittingGeometry& geom)
+{
+    std::vector<EdgeMerge> merges;
+    std::vector<char> touched(mesh.nCells(), 0); // a cell is edited once (addr goes stale)
+    // Nodes where a concave curve meets a convex one: the reflex-node opening edits the faces
+    // next to them (ReflexNodes), and a merge there as well left the cut cube's (0 0 1) node
+    // and its top curves off their places (8 points instead of 3).
+    std::vector<char> hasConcave(fc.nodes.size(), 0), hasConvex(fc.nodes.size(), 0);
+    for (const FeatureCurve& curve : fc.curves)
+        for (const label n : {curve.startNode, curve.endNode})
+            if (n != noLabel && n < static_cast<label>(fc.nodes.size()))
+                (curve.concave ? hasConcave : hasConvex)[n] = 1;
+    auto mixed = [&](label n)
+    {
+        return n != noLabel && n < static_cast<label>(fc.nodes.size()) && hasConcave[n] &&
+               hasConvex[n];
+    };
+    std::vector<label> cells, faces;
+    std::vector<double> qualityBefore;
+    for (std::size_t c = 0; c < fc.curves.size() && c < mc.chains.size(); ++c)
+    {
+        const FeatureCurve& curve = fc.curves[c];
+        std::vector<label>& chain = mc.chains[c];
+        if (!curve.concave || chain.size() < 4) continue;
+        std::vector<double> along(chain.size()), off(chain.size());
+        for (std::size_t i = 0; i < chain.size(); ++i)
+            along[i] = curve.nearestParameter(mesh.points[chain[i]], off[i]);
+        std::vector<char> gone(chain.size(), 0);
+        // Interior pairs only: the chain's ends are node points.
+        for (std::size_t i = 1; i + 2 < chain.size(); ++i)
+        {
+            if (gone[i]) continue;
+            const std::size_t j = i + 1;
+            const label p = chain[i], q = chain[j];
+            if (fixed[p] || fixed[q]) continue;
+            if ((i == 1 && mixed(curve.startNode)) ||
+                (j + 2 == chain.size() && mixed(curve.endNode)))
+                continue;
+            // Out of order only: merging pairs closer than a quarter cell as well took 17 pairs
+            // on the cut cube and left 10 points off their places instead of 3.
+            if (along[j] >= along[i]) continue;
+            const label kept = off[i] <= off[j] ? p : q, removed = kept == p ? q : p;
+            cells.clear();
+            for (label x : {p, q})
+                for (label cell : addr.pointCells[x]) cells.push_back(cell);
+            std::sort(cells.begin(), cells.end());
+            cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+            if (std::any_of(cells.begin(), cells.end(), [&](label cell) { return touched[cell]; }))
+                continue;
+            faces.clear();
+            qualityBefore.clear();
+            for (label cell : cells)
+            {
+                for (label f : addr.cellFaces[cell]) faces.push_back(f);
+                qualityBefore.push_back(cellShape(mesh, addr, mesh.points, cell).tetQuality);
+            }
+            const Point from = mesh.points[kept], other = mesh.points[removed];
+            std::optional<std::vector<FaceEdit>> before =
+                mergeEdgePoints(mesh, faces, kept, removed);
+            if (!before) continue;
+            bool valid = false;
+            for (const Point& x : {from, Point(0.5 * (from + other)), other})
+            {
+                mesh.points[kept] = x;
+                valid = true;
+                for (std::size_t k = 0; k < cells.size() && valid; ++k)
+                {
+                    const double qk = cellShape(mesh, addr, mesh.points, cells[k]).tetQuality;
+                    valid = qk >= std::min(minTetQuality, qualityBefore[k]) && qk > 0.0;
+                }
+                if (valid) break;
+            }
+            const Point to = mesh.points[kept];
+            mesh.points[kept] = from;
+            if (!valid)
+            {
+                replaceFaces(mesh, *before);
+                continue;
+            }
+            if (to != from)
+            {
+                geom.recordStart(kept, from);
+                mesh.points[kept] = to;
+            }
+            EdgeMerge m{kept, removed, std::move(*before), {}};
+            for (const FaceEdit& fe : m.before)
+            {
+                const auto fv = mesh.face(fe.face);
+                m.after.push_back({fe.face, std::vector<label>(fv.begin(), fv.end())});
+            }
+            merges.push_back(std::move(m));
+            for (label cell : cells) touched[cell] = 1;
+            gone[kept == p ? j : i] = 1;
+        }
+        std::vector<label> remaining;
+        remaining.reserve(chain.size());
+        for (std::size_t i = 0; i < chain.size(); ++i)
+            if (!gone[i]) remaining.push_back(chain[i]);
+        chain.swap(remaining);
+    }
+    return merges;
+}
+
 // Drops the crossing curves whose two parts meet at less than featureAngle (the angle between
 // the crossing triangles' normals, averaged along the curve by length): a crease that shallow
 // is no feature, as a surface edge between such triangles is not (following one costs the
@@ -727,6 +844,18 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
         {
             // The per-point and per-face figures above stay valid: no point or face is
             // renumbered, the merged points are just no longer used.
+            addr.rebuild(mesh);
+            geomStale = true;
+        }
+    }
+    if (options.mergeCrowdedConcavePoints && fc.nConcave > 0)
+    {
+        std::vector<EdgeMerge> crowded = mergeCrowdedConcaveChainPoints(
+            mesh, addr, fc, mc, fixed, options.reflex.minTetQuality, geom);
+        res.nMergedConcavePoints = static_cast<label>(crowded.size());
+        if (!crowded.empty())
+        {
+            for (EdgeMerge& m : crowded) res.merges.push_back(std::move(m));
             addr.rebuild(mesh);
             geomStale = true;
         }
@@ -1024,6 +1153,9 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
     if (res.nConcaveWrapped > 0)
         info() << "; " << res.nConcaveWrapped << " chain detours round a face along concave curves "
                << "left";
+    if (res.nMergedConcavePoints > 0)
+        info() << "; " << res.nMergedConcavePoints
+               << " pairs of chain points out of order along a concave curve merged";
     if (mc.nShortCurves > 0)
         info() << "; " << mc.nShortCurves << " curves shorter than the cell size not followed";
     if (res.nReflexNodes > 0)

@@ -22,8 +22,11 @@
 // back folds those cells. Where a concave edge meets convex ones, the one boundary face of the
 // reflex region at the node would wrap round the node (snapping it inverts its cell): the node
 // point is first merged with a chain neighbour so it has two faces there (ReflexNodes), and the
-// point at the end of its new edge goes onto the sector's bisector. Weak: a node where that merge
-// is refused (an internal triangle on the edge), and a few points next to box corners.
+// point at the end of its new edge goes onto the sector's bisector. Two chain points of a concave
+// curve whose places on it come in the wrong order (the chain zigzags from wall to wall) are
+// merged into one, or the cell round their edge turns inside out once both are on the curve.
+// Weak: a node where the reflex merge is refused (an internal triangle on the edge), and a few
+// points next to box corners.
 #pragma once
 
 #include <vector>
@@ -80,6 +83,10 @@ struct FeatureCaptureOptions
     // average non-orthogonality 3.68 -> 4.02 with its walls split). Empty: split anywhere.
     std::vector<char> keepWholePatch;
     ReflexNodeOptions reflex;
+    // Merge two chain points next to each other on a concave curve whose places on it come in
+    // the wrong order (the chain zigzags across the curve there; snapped, a cell round their
+    // edge turns inside out).
+    bool mergeCrowdedConcavePoints = true;
 };
 
 struct FeatureCaptureResult
@@ -107,6 +114,7 @@ struct FeatureCaptureResult
     std::vector<EdgeMerge> merges;    // those merges, in the mesh's numbering then
     label nSplitFaces = 0;            // boundary faces split where a chain went round them
     label nConcaveWrapped = 0;        // such detours along concave curves, left as they are
+    label nMergedConcavePoints = 0;   // chain point pairs out of order on a concave curve, merged
 };
 
 // Where reflex nodes are opened or wrapped faces split, the mesh's faces change (points

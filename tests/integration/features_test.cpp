@@ -263,10 +263,11 @@ TEST(FeatureCaptureWorkflow, CutCubeConvexEdgesAreMostlyFollowedByMeshEdges)
 
 // The concave edges: with the template's cells in the solid's corner peeled
 // (workflow/ConcaveCornerPeel) and the reflex nodes at their far ends opened, at most one
-// in twenty of their samples is off mesh edges (3 of 117 missed, on the curve from (0 0 0) to
-// (1 0 0); 4 before the faces wrapped round convex curves were split, 11 before
-// the reflex nodes were opened, 20 before the held-back points moved one at a time, 91 before
-// that peel, and 28 with the small-face turn priced along concave curves too).
+// in twenty of their samples is off mesh edges (0 of 117 missed since the chain points out of
+// order along a concave curve are merged; 3 before, on the curve from (0 0 0) to (1 0 0);
+// 4 before the faces wrapped round convex curves were split, 11 before the reflex nodes were
+// opened, 20 before the held-back points moved one at a time, 91 before that peel, and 28 with
+// the small-face turn priced along concave curves too).
 TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
@@ -278,20 +279,25 @@ TEST(FeatureCaptureWorkflow, CutCubeConcaveEdgesAreMostlyFollowedByMeshEdges)
     EXPECT_LE(cc.uncoveredConcave, 0.05 * 39 * cc.nConcave);
 }
 
-// Issue 6's bar (every sharp edge followed). Not met yet: the convex curves are (see above),
-// but 3 of the 117 concave samples are off mesh edges, on the concave curve from (0 0 0) to
-// (1 0 0); at (0 0 1) the node point's single face of the top
-// spans 270 degrees (fitting/ReflexNodes' merge is refused there: an internal triangle holds
-// that edge).
-TEST(FeatureCaptureWorkflow, DISABLED_CutCubeEveryEdgeIsFollowedByMeshEdges)
+// Issue 6's bar: every sharp edge of the cut cube followed by mesh edges, its 18 convex and
+// 3 concave curves, every one of their samples. Met since the two chain points at (0 0 0) that
+// zigzagged across the concave curve to (1 0 0) are merged (mergeCrowdedConcavePoints): the
+// corner cell round their edge spanned more than half a turn round the curve and turned inside
+// out when both reached it, so SafeMove held them 0.001 off it (3 samples missed).
+TEST(FeatureCaptureWorkflow, CutCubeEveryEdgeIsFollowedByMeshEdges)
 {
     if (!haveCutCube()) GTEST_SKIP() << "no " << (sharedDir / "cases" / "cutCubeOctree");
     const Meshed& one = cutCube().first;
     ASSERT_EQ(one.status, 0) << one.log;
     const CurveCoverage cc =
         coverage(one.caseDir, sharedDir / "cases" / "cutCubeOctree" / "geom1.stl", 1e-3);
+    EXPECT_EQ(cc.nConvex, 18);
+    EXPECT_EQ(cc.nConcave, 3);
     EXPECT_EQ(cc.uncoveredConvex, 0);
     EXPECT_EQ(cc.uncoveredConcave, 0);
+    EXPECT_NE(one.log.find("1 pairs of chain points out of order along a concave curve merged"),
+              std::string::npos)
+        << one.log;
 }
 
 namespace
