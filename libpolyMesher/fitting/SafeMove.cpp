@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 
 #include <tbb/parallel_for.h>
@@ -174,8 +175,12 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                               std::min(options.minTetQuality, geom.cells[affected[i]].tetQuality);
                       });
 
-    // 1, halved maxHalvings times, then 0: exact in float, half the bytes of a double.
-    std::vector<float> scale(moved.size(), 1.0f);
+    // How often each move was halved (0: all the way), or cutBack once it is given up: a byte
+    // per moved point, not a float scale (the smoother's whole-band moves hold the fitting's
+    // memory peak). The scale is 2^-halvings, as halving a float 1 as often gives.
+    constexpr unsigned char cutBack = 255;
+    std::vector<unsigned char> halvings(moved.size(), 0);
+    auto scaleOf = [](unsigned char h) { return h == cutBack ? 0.0f : std::ldexp(1.0f, -int(h)); };
     // The moves in parallel (each moved point once), then the journals in order.
     if (!inPlace) oldPos.resize(moved.size());
     tbb::parallel_for(std::size_t(0), moved.size(),
@@ -191,9 +196,10 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                           }
                       });
     recordStarts(geom, moved, oldPos);
-    // Targets of the points halved so far (by targetSlot, per moved index).
-    std::vector<label> targetSlot;
-    std::vector<Point> halvedTarget;
+    // Targets of the points halved so far, by moved index (ascending): a list of those, not a
+    // slot per moved point. Each round's newly halved ones are merged in after the round.
+    std::vector<label> halvedIndex, newIndex, mergedIndex;
+    std::vector<Point> halvedTarget, newTarget, mergedTarget;
     geom.update(mesh, addr, moved);
 
     std::vector<label> toCheck = affected;
@@ -229,7 +235,7 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                 for (label v : mesh.face(f))
                 {
                     const label k = movedIndex(v);
-                    if (k == noLabel || !(scale[k] > 0.0)) continue;
+                    if (k == noLabel || halvings[k] == cutBack) continue;
                     const std::uint64_t bit = std::uint64_t(1) << (k & 63);
                     std::atomic_ref<std::uint64_t> word(changed[k >> 6]);
                     if (!(word.load(std::memory_order_relaxed) & bit))
@@ -253,20 +259,47 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
             changed[w] = 0;
         }
         if (changedPoints.empty()) break;
+        newIndex.clear();
+        newTarget.clear();
+        std::size_t from = 0; // into halvedIndex: changedPoints ascend
         for (label& k : changedPoints)
         {
             const label v = moved[k];
-            if (scale[k] == 1.0f)
+            Point t;
+            if (halvings[k] == 0)
             {
                 // Not halved before: the point is at its target.
-                if (targetSlot.empty()) targetSlot.assign(moved.size(), noLabel);
-                targetSlot[k] = static_cast<label>(halvedTarget.size());
-                halvedTarget.push_back(mesh.points[v]);
+                t = mesh.points[v];
+                newIndex.push_back(k);
+                newTarget.push_back(t);
             }
-            scale[k] = round < options.maxHalvings ? 0.5f * scale[k] : 0.0f;
-            const Point& t = halvedTarget[targetSlot[k]];
-            mesh.points[v] = oldPos[k] + double(scale[k]) * (t - oldPos[k]);
+            else
+            {
+                from =
+                    std::size_t(std::lower_bound(halvedIndex.begin() + from, halvedIndex.end(), k) -
+                                halvedIndex.begin());
+                t = halvedTarget[from];
+            }
+            // A float halved past 2^-149 is 0: the move is given up then too.
+            const unsigned char h = halvings[k];
+            halvings[k] = round < options.maxHalvings && h < 149 ? h + 1 : cutBack;
+            mesh.points[v] = oldPos[k] + double(scaleOf(halvings[k])) * (t - oldPos[k]);
             k = v;
+        }
+        if (!newIndex.empty())
+        {
+            mergedIndex.resize(halvedIndex.size() + newIndex.size());
+            mergedTarget.resize(mergedIndex.size());
+            std::size_t a = 0, b = 0;
+            for (std::size_t i = 0; i < mergedIndex.size(); ++i)
+            {
+                const bool takeOld = b == newIndex.size() ||
+                                     (a < halvedIndex.size() && halvedIndex[a] < newIndex[b]);
+                mergedIndex[i] = takeOld ? halvedIndex[a] : newIndex[b];
+                mergedTarget[i] = takeOld ? halvedTarget[a++] : newTarget[b++];
+            }
+            halvedIndex.swap(mergedIndex);
+            halvedTarget.swap(mergedTarget);
         }
         geom.update(mesh, addr, changedPoints);
         toCheck.clear();
@@ -307,9 +340,9 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     for (std::size_t k = 0; k < moved.size(); ++k)
     {
         const label p = moved[k];
-        if (scale[k] == 1.0f)
+        if (halvings[k] == 0)
             ++res.nFull;
-        else if (scale[k] > 0.0f)
+        else if (halvings[k] != cutBack)
             ++res.nPartial;
         else
         {
