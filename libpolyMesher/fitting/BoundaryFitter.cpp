@@ -117,7 +117,10 @@ void fitPoints(PolyMesh& mesh, label& boundaryEnd, std::vector<char> fixed,
         stageStart.reset(); // not needed until the next stage
     };
     t.reset();
-    ProjectionResult pr = projectBoundary(mesh, addr, surface, fixed, options.projection, geom);
+    // The stored neighbour rows near the boundary are set aside through the steps, and only
+    // the feature capture reads them after it.
+    ProjectionResult pr =
+        projectBoundary(mesh, addr, surface, fixed, options.projection, geom, true);
     info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
            << " not on the surface, max distance " << pr.maxDistance << " ("
            << pr.maxRelativeDistance << " of the local size); time in moves " << std::fixed
@@ -130,6 +133,7 @@ void fitPoints(PolyMesh& mesh, label& boundaryEnd, std::vector<char> fixed,
     if (options.captureFeatures)
     {
         t.reset();
+        addr.restoreNearRows();
         startStage();
         res.features = captureFeatures(mesh, addr, surface, fixed, options.features, geom);
         if (boundaryEnd >= 0) boundaryEnd = addr.boundaryEnd;

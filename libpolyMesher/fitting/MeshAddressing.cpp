@@ -84,6 +84,8 @@ void MeshAddressing::rebuild(const PolyMesh& mesh)
     boundaryPointPoints = SparseCsrList{};
     isBoundaryPoint.clear();
     boundaryPoints.clear();
+    nearAside_ = std::vector<label>();
+    nearSetAside_ = false;
     build(mesh, end);
 }
 
@@ -221,6 +223,50 @@ void MeshAddressing::build(const PolyMesh& mesh, label fittedEnd)
     keepBoundaryRows(full, pointBoundaryFaces);
     buildCsr(nP, edgePairs(nI, nB), full);
     keepBoundaryRows(full, boundaryPointPoints);
+}
+
+void MeshAddressing::setNearRowsAside()
+{
+    nearAside_ = std::move(pointPoints.near.rows);
+    pointPoints.near = SparseCsrList{};
+    nearSetAside_ = true;
+}
+
+void MeshAddressing::restoreNearRows()
+{
+    if (!nearSetAside_) return;
+    nearSetAside_ = false;
+    SparseCsrList& near = pointPoints.near;
+    near.rows = std::move(nearAside_);
+    nearAside_ = std::vector<label>();
+    const std::size_t n = near.rows.size();
+    // A block of rows at a time into a list of its own, then copied in after the offsets are
+    // summed: each row is worked out once, and the order of the threads does not matter.
+    constexpr std::size_t block = 4096;
+    const std::size_t nBlocks = (n + block - 1) / block;
+    std::vector<std::vector<label>> blockList(nBlocks);
+    CsrList& rows = near.byRow;
+    rows.offsets.assign(n + 1, 0);
+    tbb::parallel_for(std::size_t(0), nBlocks,
+                      [&](std::size_t b)
+                      {
+                          std::vector<label>& out = blockList[b];
+                          for (std::size_t s = b * block; s < std::min(n, b * block + block); ++s)
+                          {
+                              const std::vector<label> row = pointPoints.compute(near.rows[s]);
+                              out.insert(out.end(), row.begin(), row.end());
+                              rows.offsets[s + 1] = static_cast<label>(row.size());
+                          }
+                      });
+    for (std::size_t s = 0; s < n; ++s) rows.offsets[s + 1] += rows.offsets[s];
+    rows.list.resize(std::size_t(rows.offsets[n]));
+    tbb::parallel_for(std::size_t(0), nBlocks,
+                      [&](std::size_t b)
+                      {
+                          std::copy(blockList[b].begin(), blockList[b].end(),
+                                    rows.list.begin() + rows.offsets[b * block]);
+                          std::vector<label>().swap(blockList[b]);
+                      });
 }
 
 std::vector<label> PointNeighbours::compute(label p) const

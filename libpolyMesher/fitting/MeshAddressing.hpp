@@ -119,7 +119,19 @@ struct MeshAddressing
     // The stored rows of pointPoints given up (every row is then worked out when asked
     // for, the same numbers): once the projection and the feature capture, which walk them,
     // are done, they were 43 MB of the saw's peak (the smoothing and the orthogonaliser).
-    void releaseNearRows() { pointPoints.near = SparseCsrList{}; }
+    void releaseNearRows()
+    {
+        pointPoints.near = SparseCsrList{};
+        nearAside_ = std::vector<label>();
+        nearSetAside_ = false;
+    }
+    // The stored rows of pointPoints given up for a while (asked for meanwhile, a row is
+    // worked out from the faces: the same numbers), the points they are stored for kept:
+    // the projection's steps do not read them, and they were 43 MB of its peak on the saw.
+    // restoreNearRows builds the same rows again from the faces (nothing when none were set
+    // aside).
+    void setNearRowsAside();
+    void restoreNearRows();
     // Index of p in boundaryPoints, noLabel if p is not a boundary point.
     label boundarySlot(label p) const { return pointBoundaryFaces.slot(p); }
     // pointPoints refers to the members above.
@@ -128,5 +140,7 @@ struct MeshAddressing
 
 private:
     void build(const PolyMesh& mesh, label fittedEnd);
+    std::vector<label> nearAside_; // the rows' points while they are set aside
+    bool nearSetAside_ = false;
 };
 } // namespace pm

@@ -245,9 +245,9 @@ void carryDisplacement(const PolyMesh& mesh, const std::vector<LayerLinks>& link
                           });
     }
 }
-} // namespace
 
-ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
+// aside: addr, when its stored neighbour rows go aside once the layers are found.
+ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr, MeshAddressing* aside,
                                  const NearestSurface& surface, const std::vector<char>& fixed,
                                  const ProjectionOptions& options, FittingGeometry& geom)
 {
@@ -288,6 +288,7 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     // The steps need the slots only (movable and links), not the layers' points.
     std::vector<std::vector<label>>().swap(layers);
     std::vector<signed char>().swap(layerOf);
+    if (aside) aside->setNearRowsAside();
     std::vector<Point> trial;
     // The guard's reference: where the points a step moves were when it started (a journal
     // of those points, not a copy of every point).
@@ -388,5 +389,22 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
     res.secondsGuard = tGuard;
     res.secondsMeasure = tMeasure;
     return res;
+}
+} // namespace
+
+ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
+                                 const NearestSurface& surface, const std::vector<char>& fixed,
+                                 const ProjectionOptions& options, FittingGeometry& geom)
+{
+    return projectBoundary(mesh, addr, nullptr, surface, fixed, options, geom);
+}
+
+ProjectionResult projectBoundary(PolyMesh& mesh, MeshAddressing& addr,
+                                 const NearestSurface& surface, const std::vector<char>& fixed,
+                                 const ProjectionOptions& options, FittingGeometry& geom,
+                                 bool setRowsAside)
+{
+    return projectBoundary(mesh, addr, setRowsAside ? &addr : nullptr, surface, fixed, options,
+                           geom);
 }
 } // namespace pm

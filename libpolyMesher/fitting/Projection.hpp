@@ -83,6 +83,13 @@ ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
 ProjectionResult projectBoundary(PolyMesh& mesh, const MeshAddressing& addr,
                                  const NearestSurface& surface, const std::vector<char>& fixed,
                                  const ProjectionOptions& options, FittingGeometry& geom);
+// The same, with the stored rows of addr.pointPoints set aside once the displacement layers
+// are found (MeshAddressing::setNearRowsAside): the steps do not read them. The caller
+// restores them if it needs them.
+ProjectionResult projectBoundary(PolyMesh& mesh, MeshAddressing& addr,
+                                 const NearestSurface& surface, const std::vector<char>& fixed,
+                                 const ProjectionOptions& options, FittingGeometry& geom,
+                                 bool setRowsAside);
 
 // Mean length of the boundary edges at each boundary point (0 elsewhere).
 std::vector<double> boundaryPointSize(const PolyMesh& mesh, const MeshAddressing& addr);

@@ -151,6 +151,32 @@ TEST(MeshAddressing, PointNeighboursStoredNearTheBoundaryOrComputed)
     }
 }
 
+// Rows set aside are worked out when asked for, and come back as they were stored (more rows
+// than one block of the rebuild, so the blocks' copies meet).
+TEST(MeshAddressing, NearRowsSetAsideComeBackTheSame)
+{
+    const PolyMesh m = test::hexBlock(18, 0.0, 1.0);
+    MeshAddressing addr(m);
+    const SparseCsrList stored = addr.pointPoints.near;
+    ASSERT_GT(stored.rows.size(), std::size_t(4096));
+    addr.restoreNearRows(); // nothing set aside: the rows stay
+    EXPECT_EQ(addr.pointPoints.near.byRow.list, stored.byRow.list);
+    addr.setNearRowsAside();
+    EXPECT_TRUE(addr.pointPoints.near.rows.empty());
+    EXPECT_TRUE(addr.pointPoints.near.byRow.list.empty());
+    for (std::size_t s = 0; s < stored.rows.size(); s += 97)
+    {
+        const auto row = addr.pointPoints[stored.rows[s]];
+        const auto want = stored.byRow[static_cast<label>(s)];
+        EXPECT_EQ(std::vector<label>(row.begin(), row.end()),
+                  std::vector<label>(want.begin(), want.end()));
+    }
+    addr.restoreNearRows();
+    EXPECT_EQ(addr.pointPoints.near.rows, stored.rows);
+    EXPECT_EQ(addr.pointPoints.near.byRow.offsets, stored.byRow.offsets);
+    EXPECT_EQ(addr.pointPoints.near.byRow.list, stored.byRow.list);
+}
+
 // A journal never holds a point twice: room for every point is taken at once, so the
 // entries are never copied as it fills (the old and new buffer at once were a peak).
 TEST(PointJournal, FillsWithoutMovingItsEntries)
