@@ -426,12 +426,14 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
 #ifdef __GLIBC__
         malloc_trim(0); // the full mesh's arrays held before the release, in the heap
 #endif
+        band->packPointMap(); // until the fitting's own arrays are gone
         {
             PointJournal templ(band->mesh.nPoints());
             fitPoints(
                 band->mesh, band->boundaryEnd, std::move(band->frozen), surface, options, templ,
                 [&](const std::string& line) { return band->fullNumbers(line); }, res);
             res.nBandCells = band->mesh.nCells();
+            band->unpackPointMap();
             for (label& p : res.heldPoints) p = band->fullPoint[p];
             band->restorePoints(mesh);
             if (options.templateJournal)

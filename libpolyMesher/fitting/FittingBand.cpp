@@ -444,6 +444,48 @@ void FittingBand::restoreFaces(PolyMesh& full) const
     }
 }
 
+void FittingBand::packPointMap()
+{
+    if (!packedPoints_.empty() || fullPoint.empty()) return;
+    nPackedPoints_ = static_cast<label>(fullPoint.size());
+    packedPoints_.assign(std::size_t(fullPoint.back()) / 64 + 1, 0);
+    for (label p : fullPoint) packedPoints_[p >> 6] |= std::uint64_t(1) << (p & 63);
+    std::vector<label>().swap(fullPoint);
+}
+
+void FittingBand::unpackPointMap()
+{
+    if (packedPoints_.empty()) return;
+    fullPoint.clear();
+    fullPoint.reserve(nPackedPoints_);
+    for (std::size_t w = 0; w < packedPoints_.size(); ++w)
+        for (std::uint64_t bits = packedPoints_[w]; bits != 0; bits &= bits - 1)
+            fullPoint.push_back(static_cast<label>(64 * w + __builtin_ctzll(bits)));
+    std::vector<std::uint64_t>().swap(packedPoints_);
+    nPackedPoints_ = 0;
+}
+
+label FittingBand::fullPointOf(label n) const
+{
+    if (packedPoints_.empty())
+        return n >= 0 && n < static_cast<label>(fullPoint.size()) ? fullPoint[n] : n;
+    if (n < 0 || n >= nPackedPoints_) return n;
+    // A message's few numbers: a pass over the words, counting, is quick enough.
+    label before = 0;
+    for (std::size_t w = 0;; ++w)
+    {
+        std::uint64_t bits = packedPoints_[w];
+        const label inWord = static_cast<label>(__builtin_popcountll(bits));
+        if (before + inWord <= n)
+        {
+            before += inWord;
+            continue;
+        }
+        for (label k = before; k < n; ++k) bits &= bits - 1;
+        return static_cast<label>(64 * w + __builtin_ctzll(bits));
+    }
+}
+
 std::string FittingBand::fullNumbers(const std::string& message) const
 {
     std::string out;
@@ -468,8 +510,11 @@ std::string FittingBand::fullNumbers(const std::string& message) const
             continue;
         }
         const label n = static_cast<label>(std::stol(message.substr(numberStart, j - numberStart)));
-        const std::vector<label>& map = isPoint ? fullPoint : fullCell;
-        out += std::to_string(n >= 0 && n < static_cast<label>(map.size()) ? map[n] : n);
+        if (isPoint)
+            out += std::to_string(fullPointOf(n));
+        else
+            out +=
+                std::to_string(n >= 0 && n < static_cast<label>(fullCell.size()) ? fullCell[n] : n);
         i = j;
     }
     return out;

@@ -10,6 +10,7 @@
 // real boundary faces ([boundaryEnd, nFaces)), and no point of them moves.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,6 +63,17 @@ struct FittingBand
     void restoreFaces(PolyMesh& full) const;
     // "point N" and "cell N" in a message about the band renumbered to the full mesh.
     std::string fullNumbers(const std::string& message) const;
+    // While the band is fitted its point map is held as a bit per full-mesh point (fullPoint
+    // ascends: band point i is the full point of the i-th bit set), not 4 bytes per band point
+    // (19 MB of the saw's fitting peak); unpackPointMap gives fullPoint back. The messages
+    // (fullNumbers) read either.
+    void packPointMap();
+    void unpackPointMap();
+
+private:
+    std::vector<std::uint64_t> packedPoints_;
+    label nPackedPoints_ = 0;
+    label fullPointOf(label bandPoint) const;
 };
 
 // Edge distance of every point from the boundary, capped at cap (0 on the boundary).

@@ -218,6 +218,27 @@ TEST(FittingBand, MessagesNameTheFullMeshPointsAndCells)
                   std::to_string(band->fullCell[c]) + " stays inverted; checkpoint 3");
 }
 
+// Packed into bits for the fitting, the point map names the same points and comes back as it was.
+TEST(FittingBand, PackedPointMapNamesTheSamePoints)
+{
+    const PolyMesh m = test::hexBlock(16, 0.0, 1.0);
+    std::optional<FittingBand> band = fittingBand(m, 2);
+    ASSERT_TRUE(band);
+    const std::vector<label> map = band->fullPoint;
+    ASSERT_GT(map.size(), std::size_t(200));
+    band->packPointMap();
+    EXPECT_TRUE(band->fullPoint.empty());
+    for (label p : {label(0), label(1), label(63), label(64), label(199), label(map.size() - 1)})
+    {
+        EXPECT_EQ(band->fullNumbers("point " + std::to_string(p)),
+                  "point " + std::to_string(map[p]));
+    }
+    const label past = static_cast<label>(map.size());
+    EXPECT_EQ(band->fullNumbers("point " + std::to_string(past)), "point " + std::to_string(past));
+    band->unpackPointMap();
+    EXPECT_EQ(band->fullPoint, map);
+}
+
 // Fitting on a band: the points beyond it stay, the fit is valid and on the surface, and the
 // caller's template journal holds every moved point by its full-mesh number.
 TEST(FittingBand, FitOnABandMovesOnlyTheBand)
