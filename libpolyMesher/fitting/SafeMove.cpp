@@ -102,7 +102,8 @@ template <class Target>
 SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
                          const std::vector<label>& moved, const Target& target,
                          const SafeMoveOptions& options, FittingGeometry& geom,
-                         std::vector<Point>& oldPos, bool inPlace = false)
+                         std::vector<Point>& oldPos, bool inPlace = false,
+                         std::vector<std::uint64_t>* atTarget = nullptr)
 {
     const label nC = mesh.nCells();
     SafeMoveResult res;
@@ -110,6 +111,7 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
     // them only (found by binary search in these ascending lists), not for the mesh.
     res.nRequested = static_cast<label>(moved.size());
     if (!inPlace) oldPos.clear();
+    if (atTarget) atTarget->clear();
     if (moved.empty()) return res;
     // Many moved points (the smoother's whole-mesh moves): the search for a point's index
     // starts from where its block of 1024 point labels begins in moved, so it runs over a
@@ -337,13 +339,26 @@ SafeMoveResult moveMoved(PolyMesh& mesh, const MeshAddressing& addr,
         }
     }
     changedPoints.clear();
+    if (atTarget) atTarget->assign((moved.size() + 63) / 64, 0);
+    std::size_t from = 0; // into halvedIndex
     for (std::size_t k = 0; k < moved.size(); ++k)
     {
         const label p = moved[k];
+        const std::uint64_t bit = std::uint64_t(1) << (k & 63);
         if (halvings[k] == 0)
+        {
             ++res.nFull;
+            if (atTarget) (*atTarget)[k >> 6] |= bit;
+        }
         else if (halvings[k] != cutBack)
+        {
             ++res.nPartial;
+            if (!atTarget) continue;
+            from = std::size_t(std::lower_bound(halvedIndex.begin() + from, halvedIndex.end(),
+                                                static_cast<label>(k)) -
+                               halvedIndex.begin());
+            if (mesh.points[p] == halvedTarget[from]) (*atTarget)[k >> 6] |= bit;
+        }
         else
         {
             ++res.nReverted;
@@ -401,10 +416,11 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr,
 
 SafeMoveResult moveSafelyInPlace(PolyMesh& mesh, const MeshAddressing& addr,
                                  const std::vector<label>& points, std::vector<Point>& positions,
-                                 const SafeMoveOptions& options, FittingGeometry& geom)
+                                 const SafeMoveOptions& options, FittingGeometry& geom,
+                                 std::vector<std::uint64_t>* atTarget)
 {
     return moveMoved(
         mesh, addr, points, [](std::size_t) -> Point { return Point::Zero(); }, options, geom,
-        positions, /*inPlace=*/true);
+        positions, /*inPlace=*/true, atTarget);
 }
 } // namespace pm

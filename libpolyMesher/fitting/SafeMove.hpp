@@ -5,6 +5,7 @@
 // acceptable. Deterministic: the result does not depend on the thread count.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "fitting/CellGeometry.hpp"
@@ -48,7 +49,10 @@ SafeMoveResult moveSafely(PolyMesh& mesh, const MeshAddressing& addr,
 // one array for both: positions holds the trial positions on entry and the positions
 // before the call on return (mesh.points holds the accepted ones). For the smoother's
 // whole-mesh moves, where a second array of the moved points' size is the memory peak.
+// atTarget (may be null): bit i set when points[i] ended at its trial position (moved all the
+// way, or halved to a place that rounds to it), for a caller that gave its targets up.
 SafeMoveResult moveSafelyInPlace(PolyMesh& mesh, const MeshAddressing& addr,
                                  const std::vector<label>& points, std::vector<Point>& positions,
-                                 const SafeMoveOptions& options, FittingGeometry& geom);
+                                 const SafeMoveOptions& options, FittingGeometry& geom,
+                                 std::vector<std::uint64_t>* atTarget = nullptr);
 } // namespace pm

@@ -192,10 +192,12 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
     std::vector<Point> trial, before, undoTo;
     std::vector<label> movers, undoPoints;
     std::vector<std::pair<std::size_t, Point>> boundaryAsked; // by index into movers
-    std::vector<char> undo;
+    // By mover index: away from the place before the move, to be undone, and (by undone
+    // point) back at that place after the undo.
+    std::vector<std::uint64_t> movedBits, undoBits, undoneAtTarget;
     // Points whose move the quality guard undid: their next proposal would mostly be
     // undone again, so they wait for the next call.
-    std::vector<char> frozen(nP, 0);
+    std::vector<std::uint64_t> frozen((std::size_t(nP) + 63) / 64, 0); // a bit per point
     // The points that may move (a band, ascending; every point when there is no band)
     // and the cells around them, ascending.
     const bool band = options.nBandLayers > 0;
@@ -214,13 +216,17 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         bd.nLayers = options.nBandLayers;
         bd.boundarySeeds = boundarySeeds;
         bd.seeds = options.bandSeeds;
-        bd.active = bandPoints(mesh, addr, boundarySeeds ? addr.boundaryPoints : options.bandSeeds,
-                               options.nBandLayers);
+        const std::vector<label> active =
+            bandPoints(mesh, addr, boundarySeeds ? addr.boundaryPoints : options.bandSeeds,
+                       options.nBandLayers);
+        bd.activeBits.assign((std::size_t(nP) + 63) / 64, 0);
+        for (label p : active) bd.activeBits[p >> 6] |= std::uint64_t(1) << (p & 63);
+        bd.nActive = active.size();
         bd.activeCells.clear();
         bd.cellIn.clear();
         {
             std::vector<char> cellIn(mesh.nCells(), 0);
-            for (label p : bd.active)
+            for (label p : active)
             {
                 for (label c : addr.pointCells[p]) cellIn[c] = 1;
             }
@@ -235,16 +241,17 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
             for (label c : bd.activeCells) bd.cellIn[c] = 1;
         }
     }
-    const std::vector<label>& active = bd.active;
+    const std::vector<std::uint64_t>& activeBits = bd.activeBits;
     const std::vector<label>& activeCells = bd.activeCells;
     const std::vector<char>& cellIn = bd.cellIn; // empty: all cells are in
-    const std::size_t nActive = band ? active.size() : std::size_t(nP);
-    auto activePoint = [&](std::size_t i) { return band ? active[i] : static_cast<label>(i); };
+    const std::size_t nActive = band ? bd.nActive : std::size_t(nP);
+    auto isActive = [&](label p) { return !band || ((activeBits[p >> 6] >> (p & 63)) & 1); };
+    auto isFrozen = [&](label p) { return (frozen[p >> 6] >> (p & 63)) & 1; };
     const double minMove3 = options.minMove * options.minMove * options.minMove;
     // Where point p would go from the current state (its own position if it stays).
     auto proposal = [&](label p) -> Point
     {
-        if ((!fixed.empty() && fixed[p]) || frozen[p]) return mesh.points[p];
+        if ((!fixed.empty() && fixed[p]) || isFrozen(p)) return mesh.points[p];
         if (addr.isBoundaryPoint[p])
         {
             if (!doBoundary) return mesh.points[p];
@@ -274,10 +281,11 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         if (s2 * s2 * s2 < m3h3 * m3h3) return mesh.points[p];
         return mesh.points[p] + step;
     };
-    // Proposals are made in parallel for a chunk of points at a time and only those that
-    // move are kept, so no position is held for the points that stay.
+    // Proposals are made in parallel for a chunk of points at a time (a multiple of 64, so a
+    // chunk's active bits are whole words) and only those that move are kept, so no position
+    // is held for the points that stay.
     constexpr std::size_t chunk = std::size_t(1) << 16;
-    std::vector<Point> chunkTrial(std::min(chunk, nActive));
+    std::vector<Point> chunkTrial(std::min(chunk, std::size_t(nP)));
     // The cells' worst cosines are brought up to date from the last figures where the
     // points moved since touch few cells (cellsAround), instead of a pass over every face.
     std::vector<char> cellMark;
@@ -315,13 +323,18 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         if (trial.capacity() < before.capacity()) trial.swap(before);
         trial.reserve(nActive);
         trial.clear();
-        for (std::size_t c0 = 0; c0 < nActive; c0 += chunk)
+        for (std::size_t c0 = 0; c0 < std::size_t(nP); c0 += chunk)
         {
-            const std::size_t n = std::min(chunk, nActive - c0);
+            const std::size_t n = std::min(chunk, std::size_t(nP) - c0);
+            if (band &&
+                std::all_of(activeBits.begin() + c0 / 64, activeBits.begin() + (c0 + n + 63) / 64,
+                            [](std::uint64_t w) { return w == 0; }))
+                continue;
             tbb::parallel_for(std::size_t(0), n,
                               [&](std::size_t i)
                               {
-                                  const label p = activePoint(c0 + i);
+                                  const label p = static_cast<label>(c0 + i);
+                                  if (!isActive(p)) return;
                                   if (it > 0 && !asked(p))
                                   {
                                       bool around = false;
@@ -336,7 +349,12 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               });
             const std::size_t base = movers.size();
             compactInOrder(
-                n, [&](std::size_t i) { return chunkTrial[i] != mesh.points[activePoint(c0 + i)]; },
+                n,
+                [&](std::size_t i)
+                {
+                    const label p = static_cast<label>(c0 + i);
+                    return isActive(p) && chunkTrial[i] != mesh.points[p];
+                },
                 [&](std::size_t nNew)
                 {
                     resizeAsPushBack(movers, base + nNew);
@@ -344,7 +362,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                 },
                 [&](std::size_t i, std::size_t k)
                 {
-                    movers[base + k] = activePoint(c0 + i);
+                    movers[base + k] = static_cast<label>(c0 + i);
                     trial[base + k] = chunkTrial[i];
                 });
         }
@@ -372,6 +390,9 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         {
             undoPoints.clear();
             undoTo.clear();
+            // At most one each: reserved (untouched room costs nothing), not grown by doubling.
+            undoPoints.reserve(boundaryAsked.size());
+            undoTo.reserve(boundaryAsked.size());
             for (const auto& [k, asked] : boundaryAsked)
             {
                 const label p = movers[k];
@@ -383,7 +404,11 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                 undoPoints.push_back(p);
                 undoTo.push_back(before[k]);
             }
-            if (!undoPoints.empty()) moveSafely(mesh, addr, undoPoints, undoTo, options.safe, geom);
+            // In place: the points ascend and are away from their targets; undoTo is not read
+            // again.
+            if (!undoPoints.empty())
+                moveSafelyInPlace(mesh, addr, undoPoints, undoTo, options.safe, geom);
+            std::vector<Point>().swap(undoTo);
         }
 
         // Quality guard: undo moves that made the worst face around a point worse
@@ -398,41 +423,70 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
         }
         else
             cellWorstCosines(mesh, addr, geom, activeCells, worstAfter);
-        undo.assign(movers.size(), 0);
-        tbb::parallel_for(std::size_t(0), movers.size(),
-                          [&](std::size_t k)
+        const std::size_t nWords = (movers.size() + 63) / 64;
+        movedBits.assign(nWords, 0);
+        undoBits.assign(nWords, 0);
+        tbb::parallel_for(std::size_t(0), nWords,
+                          [&](std::size_t w)
                           {
-                              const label p = movers[k];
-                              if (mesh.points[p] == before[k]) return;
-                              const double wb = worstAroundPoint(addr, worstBefore, p);
-                              const double wa = worstAroundPoint(addr, worstAfter, p);
-                              undo[k] = wa < wb - 1e-12 && wa < guardCos;
+                              std::uint64_t moved = 0, undo = 0;
+                              const std::size_t end = std::min(movers.size(), 64 * w + 64);
+                              for (std::size_t k = 64 * w; k < end; ++k)
+                              {
+                                  const label p = movers[k];
+                                  if (mesh.points[p] == before[k]) continue;
+                                  const std::uint64_t bit = std::uint64_t(1) << (k - 64 * w);
+                                  moved |= bit;
+                                  const double wb = worstAroundPoint(addr, worstBefore, p);
+                                  const double wa = worstAroundPoint(addr, worstAfter, p);
+                                  if (wa < wb - 1e-12 && wa < guardCos) undo |= bit;
+                              }
+                              movedBits[w] = moved;
+                              undoBits[w] = undo;
                           });
+        auto forEachUndone = [&](const auto& fn)
+        {
+            std::size_t j = 0;
+            for (std::size_t w = 0; w < nWords; ++w)
+                for (std::uint64_t bits = undoBits[w]; bits != 0; bits &= bits - 1)
+                    fn(64 * w + __builtin_ctzll(bits), j++);
+        };
         undoPoints.clear();
-        undoTo.clear();
         {
-            const std::size_t nUndo = std::size_t(std::count(undo.begin(), undo.end(), char(1)));
+            std::size_t nUndo = 0;
+            for (std::uint64_t w : undoBits) nUndo += __builtin_popcountll(w);
             undoPoints.reserve(nUndo);
-            undoTo.reserve(nUndo);
         }
-        for (std::size_t k = 0; k < movers.size(); ++k)
-        {
-            if (!undo[k]) continue;
-            undoPoints.push_back(movers[k]);
-            undoTo.push_back(before[k]);
-            frozen[movers[k]] = options.freezeUndone;
-        }
+        // The undone movers' targets, their places before the move, go to the front of before
+        // (the j-th from index k >= j): the undo needs no array of its own for them (they were
+        // 48 MB of the saw's peak, in the final smoothing's first iteration). The other
+        // movers' places are not read again: whether they moved is in movedBits.
+        forEachUndone(
+            [&](std::size_t k, std::size_t j)
+            {
+                undoPoints.push_back(movers[k]);
+                before[j] = before[k];
+                if (options.freezeUndone)
+                    frozen[movers[k] >> 6] |= std::uint64_t(1) << (movers[k] & 63);
+            });
         const label nUndo = static_cast<label>(undoPoints.size());
         // In place: every undone point is away from its place before the move (ascending, as
-        // the movers are), and undoTo is not read again; no copy of the undone points and
-        // their targets is made (up to a third of the movers on the saw's first iteration).
-        if (nUndo > 0) moveSafelyInPlace(mesh, addr, undoPoints, undoTo, options.safe, geom);
-        // Given back, not kept for the next iteration: the first one's (a third of the movers
-        // on the saw) were held through the second's trial positions and moves.
-        std::vector<Point>().swap(undoTo);
+        // the movers are); no copy of the undone points and their targets is made (up to a
+        // third of the movers on the saw's first iteration). An undone point moved in this
+        // iteration unless the undo took it all the way back.
+        if (nUndo > 0)
+        {
+            before.resize(std::size_t(nUndo));
+            moveSafelyInPlace(mesh, addr, undoPoints, before, options.safe, geom, &undoneAtTarget);
+            forEachUndone(
+                [&](std::size_t k, std::size_t j)
+                {
+                    if ((undoneAtTarget[j >> 6] >> (j & 63)) & 1)
+                        movedBits[k >> 6] &= ~(std::uint64_t(1) << (k & 63));
+                });
+        }
         label nMoved = 0;
-        for (std::size_t k = 0; k < movers.size(); ++k)
-            nMoved += mesh.points[movers[k]] != before[k];
+        for (std::uint64_t w : movedBits) nMoved += __builtin_popcountll(w);
         res.nMoved += nMoved;
         res.nRejected += nUndo;
         if (nMoved == 0) break;
@@ -446,7 +500,7 @@ SmootherResult smoothMesh(PolyMesh& mesh, const MeshAddressing& addr,
                               std::atomic_ref<std::uint64_t>(pointAsked[p >> 6])
                                   .fetch_or(std::uint64_t(1) << (p & 63),
                                             std::memory_order_relaxed);
-                              if (mesh.points[p] == before[k]) return;
+                              if (!((movedBits[k >> 6] >> (k & 63)) & 1)) return;
                               for (label c : addr.pointCells[p])
                               {
                                   const std::uint64_t bit = std::uint64_t(1) << (c & 63);

@@ -9,6 +9,7 @@
 // (freezeUndone) stop moving, and the work can be limited to a band of cells.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "fitting/MeshAddressing.hpp"
@@ -26,7 +27,11 @@ struct SmootherBand
     bool boundarySeeds = false; // grown from addr.boundaryPoints (seeds left empty)
     int nLayers = 0;
     std::vector<label> seeds;
-    std::vector<label> active, activeCells;
+    // The points that may move, a bit per point (4 bytes per point as a list were part of the
+    // projection's memory peak on the saw), and how many they are.
+    std::vector<std::uint64_t> activeBits;
+    std::size_t nActive = 0;
+    std::vector<label> activeCells;
     std::vector<char> cellIn; // per cell, in activeCells (empty: all are)
 };
 
