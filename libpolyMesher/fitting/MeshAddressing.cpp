@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace pm
@@ -240,38 +241,40 @@ void MeshAddressing::restoreNearRows()
     near.rows = std::move(nearAside_);
     nearAside_ = std::vector<label>();
     const std::size_t n = near.rows.size();
-    // A block of rows at a time into a list of its own, then copied in after the offsets are
-    // summed: each row is worked out once, and the order of the threads does not matter.
-    constexpr std::size_t block = 4096;
-    const std::size_t nBlocks = (n + block - 1) / block;
-    std::vector<std::vector<label>> blockList(nBlocks);
+    // Each row worked out twice, for its length, then into its place: no copy of the rows is
+    // held beside the list, and a buffer per thread, not a vector per row (the freed heap of
+    // either stayed resident through the feature capture, its peak on small cases).
     CsrList& rows = near.byRow;
     rows.offsets.assign(n + 1, 0);
-    tbb::parallel_for(std::size_t(0), nBlocks,
-                      [&](std::size_t b)
+    tbb::enumerable_thread_specific<std::vector<label>> buffers;
+    tbb::parallel_for(std::size_t(0), n,
+                      [&](std::size_t s)
                       {
-                          std::vector<label>& out = blockList[b];
-                          for (std::size_t s = b * block; s < std::min(n, b * block + block); ++s)
-                          {
-                              const std::vector<label> row = pointPoints.compute(near.rows[s]);
-                              out.insert(out.end(), row.begin(), row.end());
-                              rows.offsets[s + 1] = static_cast<label>(row.size());
-                          }
+                          std::vector<label>& row = buffers.local();
+                          pointPoints.computeInto(near.rows[s], row);
+                          rows.offsets[s + 1] = static_cast<label>(row.size());
                       });
     for (std::size_t s = 0; s < n; ++s) rows.offsets[s + 1] += rows.offsets[s];
     rows.list.resize(std::size_t(rows.offsets[n]));
-    tbb::parallel_for(std::size_t(0), nBlocks,
-                      [&](std::size_t b)
+    tbb::parallel_for(std::size_t(0), n,
+                      [&](std::size_t s)
                       {
-                          std::copy(blockList[b].begin(), blockList[b].end(),
-                                    rows.list.begin() + rows.offsets[b * block]);
-                          std::vector<label>().swap(blockList[b]);
+                          std::vector<label>& row = buffers.local();
+                          pointPoints.computeInto(near.rows[s], row);
+                          std::copy(row.begin(), row.end(), rows.list.begin() + rows.offsets[s]);
                       });
 }
 
 std::vector<label> PointNeighbours::compute(label p) const
 {
     std::vector<label> row;
+    computeInto(p, row);
+    return row;
+}
+
+void PointNeighbours::computeInto(label p, std::vector<label>& row) const
+{
+    row.clear();
     for (label c : (*pointCells)[p])
     {
         for (label f : (*cellFaces)[c])
@@ -289,6 +292,5 @@ std::vector<label> PointNeighbours::compute(label p) const
     }
     std::sort(row.begin(), row.end());
     row.erase(std::unique(row.begin(), row.end()), row.end());
-    return row;
 }
 } // namespace pm

@@ -95,6 +95,8 @@ struct PointNeighbours
     }
     // Row p from the faces (each once, from its owner, which holds p too).
     std::vector<label> compute(label p) const;
+    // The same into row (its room kept for the next).
+    void computeInto(label p, std::vector<label>& row) const;
 };
 
 struct MeshAddressing
