@@ -117,7 +117,10 @@ void fitPoints(PolyMesh& mesh, label& boundaryEnd, std::vector<char> fixed,
         stageStart.reset(); // not needed until the next stage
     };
     t.reset();
-    ProjectionResult pr = projectBoundary(mesh, addr, surface, fixed, options.projection, geom);
+    // The stored neighbour rows near the boundary are set aside through the steps, and only
+    // the feature capture reads them after it.
+    ProjectionResult pr =
+        projectBoundary(mesh, addr, surface, fixed, options.projection, geom, true);
     info() << "    projection: " << pr.nBoundaryPoints << " boundary points, " << pr.nOffSurface
            << " not on the surface, max distance " << pr.maxDistance << " ("
            << pr.maxRelativeDistance << " of the local size); time in moves " << std::fixed
@@ -130,6 +133,7 @@ void fitPoints(PolyMesh& mesh, label& boundaryEnd, std::vector<char> fixed,
     if (options.captureFeatures)
     {
         t.reset();
+        addr.restoreNearRows();
         startStage();
         res.features = captureFeatures(mesh, addr, surface, fixed, options.features, geom);
         if (boundaryEnd >= 0) boundaryEnd = addr.boundaryEnd;
@@ -422,12 +426,14 @@ BoundaryFitterResult fitBoundary(PolyMesh& mesh, const NearestSurface& surface,
 #ifdef __GLIBC__
         malloc_trim(0); // the full mesh's arrays held before the release, in the heap
 #endif
+        band->packPointMap(); // until the fitting's own arrays are gone
         {
             PointJournal templ(band->mesh.nPoints());
             fitPoints(
                 band->mesh, band->boundaryEnd, std::move(band->frozen), surface, options, templ,
                 [&](const std::string& line) { return band->fullNumbers(line); }, res);
             res.nBandCells = band->mesh.nCells();
+            band->unpackPointMap();
             for (label& p : res.heldPoints) p = band->fullPoint[p];
             band->restorePoints(mesh);
             if (options.templateJournal)

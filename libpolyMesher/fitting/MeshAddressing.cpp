@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 namespace pm
@@ -84,6 +85,8 @@ void MeshAddressing::rebuild(const PolyMesh& mesh)
     boundaryPointPoints = SparseCsrList{};
     isBoundaryPoint.clear();
     boundaryPoints.clear();
+    nearAside_ = std::vector<label>();
+    nearSetAside_ = false;
     build(mesh, end);
 }
 
@@ -223,9 +226,55 @@ void MeshAddressing::build(const PolyMesh& mesh, label fittedEnd)
     keepBoundaryRows(full, boundaryPointPoints);
 }
 
+void MeshAddressing::setNearRowsAside()
+{
+    nearAside_ = std::move(pointPoints.near.rows);
+    pointPoints.near = SparseCsrList{};
+    nearSetAside_ = true;
+}
+
+void MeshAddressing::restoreNearRows()
+{
+    if (!nearSetAside_) return;
+    nearSetAside_ = false;
+    SparseCsrList& near = pointPoints.near;
+    near.rows = std::move(nearAside_);
+    nearAside_ = std::vector<label>();
+    const std::size_t n = near.rows.size();
+    // Each row worked out twice, for its length, then into its place: no copy of the rows is
+    // held beside the list, and a buffer per thread, not a vector per row (the freed heap of
+    // either stayed resident through the feature capture, its peak on small cases).
+    CsrList& rows = near.byRow;
+    rows.offsets.assign(n + 1, 0);
+    tbb::enumerable_thread_specific<std::vector<label>> buffers;
+    tbb::parallel_for(std::size_t(0), n,
+                      [&](std::size_t s)
+                      {
+                          std::vector<label>& row = buffers.local();
+                          pointPoints.computeInto(near.rows[s], row);
+                          rows.offsets[s + 1] = static_cast<label>(row.size());
+                      });
+    for (std::size_t s = 0; s < n; ++s) rows.offsets[s + 1] += rows.offsets[s];
+    rows.list.resize(std::size_t(rows.offsets[n]));
+    tbb::parallel_for(std::size_t(0), n,
+                      [&](std::size_t s)
+                      {
+                          std::vector<label>& row = buffers.local();
+                          pointPoints.computeInto(near.rows[s], row);
+                          std::copy(row.begin(), row.end(), rows.list.begin() + rows.offsets[s]);
+                      });
+}
+
 std::vector<label> PointNeighbours::compute(label p) const
 {
     std::vector<label> row;
+    computeInto(p, row);
+    return row;
+}
+
+void PointNeighbours::computeInto(label p, std::vector<label>& row) const
+{
+    row.clear();
     for (label c : (*pointCells)[p])
     {
         for (label f : (*cellFaces)[c])
@@ -243,6 +292,5 @@ std::vector<label> PointNeighbours::compute(label p) const
     }
     std::sort(row.begin(), row.end());
     row.erase(std::unique(row.begin(), row.end()), row.end());
-    return row;
 }
 } // namespace pm
