@@ -483,8 +483,7 @@ std::vector<EdgeMerge> mergeCrowdedConcaveChainPoints(PolyMesh& mesh, const Mesh
         return n != noLabel && n < static_cast<label>(fc.nodes.size()) && hasConcave[n] &&
                hasConvex[n];
     };
-    std::vector<label> cells, faces;
-    std::vector<double> qualityBefore;
+    std::vector<label> cells;
     for (std::size_t c = 0; c < fc.curves.size() && c < mc.chains.size(); ++c)
     {
         const FeatureCurve& curve = fc.curves[c];
@@ -515,48 +514,10 @@ std::vector<EdgeMerge> mergeCrowdedConcaveChainPoints(PolyMesh& mesh, const Mesh
             cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
             if (std::any_of(cells.begin(), cells.end(), [&](label cell) { return touched[cell]; }))
                 continue;
-            faces.clear();
-            qualityBefore.clear();
-            for (label cell : cells)
-            {
-                for (label f : addr.cellFaces[cell]) faces.push_back(f);
-                qualityBefore.push_back(cellShape(mesh, addr, mesh.points, cell).tetQuality);
-            }
-            const Point from = mesh.points[kept], other = mesh.points[removed];
-            std::optional<std::vector<FaceEdit>> before =
-                mergeEdgePoints(mesh, faces, kept, removed);
-            if (!before) continue;
-            bool valid = false;
-            for (const Point& x : {from, Point(0.5 * (from + other)), other})
-            {
-                mesh.points[kept] = x;
-                valid = true;
-                for (std::size_t k = 0; k < cells.size() && valid; ++k)
-                {
-                    const double qk = cellShape(mesh, addr, mesh.points, cells[k]).tetQuality;
-                    valid = qk >= std::min(minTetQuality, qualityBefore[k]) && qk > 0.0;
-                }
-                if (valid) break;
-            }
-            const Point to = mesh.points[kept];
-            mesh.points[kept] = from;
-            if (!valid)
-            {
-                replaceFaces(mesh, *before);
-                continue;
-            }
-            if (to != from)
-            {
-                geom.recordStart(kept, from);
-                mesh.points[kept] = to;
-            }
-            EdgeMerge m{kept, removed, std::move(*before), {}};
-            for (const FaceEdit& fe : m.before)
-            {
-                const auto fv = mesh.face(fe.face);
-                m.after.push_back({fe.face, std::vector<label>(fv.begin(), fv.end())});
-            }
-            merges.push_back(std::move(m));
+            std::optional<EdgeMerge> m =
+                mergeEdgeKeepingCells(mesh, addr, kept, removed, cells, minTetQuality, geom);
+            if (!m) continue;
+            merges.push_back(std::move(*m));
             for (label cell : cells) touched[cell] = 1;
             gone[kept == p ? j : i] = 1;
         }

@@ -88,49 +88,11 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
             cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
             if (std::any_of(cells.begin(), cells.end(), [&](label c) { return touched[c]; }))
                 continue;
-            std::vector<label> faces;
-            std::vector<double> qualityBefore;
-            for (label c : cells)
-            {
-                for (label f : addr.cellFaces[c]) faces.push_back(f);
-                qualityBefore.push_back(cellShape(mesh, addr, mesh.points, c).tetQuality);
-            }
-            const Point from = mesh.points[p];
-            std::optional<std::vector<FaceEdit>> before = mergeEdgePoints(mesh, faces, p, a);
-            if (!before) continue;
-            // Where the merged point goes: where the node point was, half way, or where
-            // the other point was, whichever keeps the cells valid first.
-            bool valid = false;
-            for (const Point& x : {from, Point(0.5 * (from + mesh.points[a])), mesh.points[a]})
-            {
-                mesh.points[p] = x;
-                valid = true;
-                for (std::size_t i = 0; i < cells.size() && valid; ++i)
-                {
-                    const double q = cellShape(mesh, addr, mesh.points, cells[i]).tetQuality;
-                    valid = q >= std::min(options.minTetQuality, qualityBefore[i]) && q > 0.0;
-                }
-                if (valid) break;
-            }
-            const Point to = mesh.points[p];
-            mesh.points[p] = from;
-            if (!valid)
-            {
-                replaceFaces(mesh, *before);
-                continue;
-            }
-            if (to != from)
-            {
-                geom.recordStart(p, from);
-                mesh.points[p] = to;
-            }
-            EdgeMerge m{p, a, std::move(*before), {}};
-            for (const FaceEdit& fe : m.before)
-            {
-                const auto fv = mesh.face(fe.face);
-                m.after.push_back({fe.face, std::vector<label>(fv.begin(), fv.end())});
-            }
-            res.merges.push_back(std::move(m));
+            // The node point goes where it was, half way, or where the other point was.
+            std::optional<EdgeMerge> m =
+                mergeEdgeKeepingCells(mesh, addr, p, a, cells, options.minTetQuality, geom);
+            if (!m) continue;
+            res.merges.push_back(std::move(*m));
             // The node point's new edge (to b) goes along the bisector of the sector, away
             // from both bordering curves, in the region's tangent plane.
             const Point& node = fc.nodes[n];
@@ -236,6 +198,54 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
         }
     }
     return res;
+}
+
+std::optional<EdgeMerge> mergeEdgeKeepingCells(PolyMesh& mesh, const MeshAddressing& addr,
+                                               label kept, label removed,
+                                               const std::vector<label>& cells,
+                                               double minTetQuality, FittingGeometry& geom)
+{
+    std::vector<label> faces;
+    std::vector<double> qualityBefore;
+    for (label c : cells)
+    {
+        for (label f : addr.cellFaces[c]) faces.push_back(f);
+        qualityBefore.push_back(cellShape(mesh, addr, mesh.points, c).tetQuality);
+    }
+    const Point from = mesh.points[kept];
+    std::optional<std::vector<FaceEdit>> before = mergeEdgePoints(mesh, faces, kept, removed);
+    if (!before) return std::nullopt;
+    bool valid = false;
+    for (const Point& x : {from, Point(0.5 * (from + mesh.points[removed])), mesh.points[removed]})
+    {
+        mesh.points[kept] = x;
+        valid = true;
+        for (std::size_t i = 0; i < cells.size() && valid; ++i)
+        {
+            const double q = cellShape(mesh, addr, mesh.points, cells[i]).tetQuality;
+            valid = q >= std::min(minTetQuality, qualityBefore[i]) && q > 0.0;
+        }
+        if (valid) break;
+    }
+    const Point to = mesh.points[kept];
+    mesh.points[kept] = from;
+    if (!valid)
+    {
+        replaceFaces(mesh, *before);
+        return std::nullopt;
+    }
+    if (to != from)
+    {
+        geom.recordStart(kept, from);
+        mesh.points[kept] = to;
+    }
+    EdgeMerge m{kept, removed, std::move(*before), {}};
+    for (const FaceEdit& fe : m.before)
+    {
+        const auto fv = mesh.face(fe.face);
+        m.after.push_back({fe.face, std::vector<label>(fv.begin(), fv.end())});
+    }
+    return m;
 }
 
 bool undoEdgeMerges(PolyMesh& mesh, const std::vector<EdgeMerge>& merges)

@@ -11,6 +11,7 @@
 // both curves' directions.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "fitting/CellGeometry.hpp"
@@ -60,6 +61,17 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
                                  const std::vector<label>& triangleRegion, const FeatureCurves& fc,
                                  MeshFeatureChains& mc, const std::vector<char>& fixed,
                                  const ReflexNodeOptions& options, FittingGeometry& geom);
+
+// Merges point removed into point kept (the two ends of a mesh edge) where the cells round
+// them stay valid: kept goes to its own place, half way, or to removed's, the first that keeps
+// each of cells (the cells of both points, ascending) at tet quality min(minTetQuality, its own
+// before) and above zero. The merge's faces before and after it, or nullopt with the mesh as it
+// was (mergeEdgePoints refused, or no place kept the cells valid). A kept point that moves is
+// recorded in geom's journals first; addr, read for the cells' faces only, then needs rebuilding.
+std::optional<EdgeMerge> mergeEdgeKeepingCells(PolyMesh& mesh, const MeshAddressing& addr,
+                                               label kept, label removed,
+                                               const std::vector<label>& cells,
+                                               double minTetQuality, FittingGeometry& geom);
 
 // Undoes merges, last first, on a mesh in the same point numbering; the faces are found by
 // their vertex lists (a fitting band renumbers them) among those holding a kept point. False
