@@ -483,7 +483,6 @@ std::vector<EdgeMerge> mergeCrowdedConcaveChainPoints(PolyMesh& mesh, const Mesh
         return n != noLabel && n < static_cast<label>(fc.nodes.size()) && hasConcave[n] &&
                hasConvex[n];
     };
-    std::vector<label> cells;
     for (std::size_t c = 0; c < fc.curves.size() && c < mc.chains.size(); ++c)
     {
         const FeatureCurve& curve = fc.curves[c];
@@ -507,11 +506,7 @@ std::vector<EdgeMerge> mergeCrowdedConcaveChainPoints(PolyMesh& mesh, const Mesh
             // on the cut cube and left 10 points off their places instead of 3.
             if (along[j] >= along[i]) continue;
             const label kept = off[i] <= off[j] ? p : q, removed = kept == p ? q : p;
-            cells.clear();
-            for (label x : {p, q})
-                for (label cell : addr.pointCells[x]) cells.push_back(cell);
-            std::sort(cells.begin(), cells.end());
-            cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+            const std::vector<label> cells = cellsOfPoints(addr, p, q);
             if (std::any_of(cells.begin(), cells.end(), [&](label cell) { return touched[cell]; }))
                 continue;
             std::optional<EdgeMerge> m =

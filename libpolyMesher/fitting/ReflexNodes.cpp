@@ -81,11 +81,7 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
             // b: a's neighbour in the wrapping face, joined to the node point after.
             const label b = otherNeighbour(mesh.face(wrap), a, p);
             if (b == afterA) continue; // that face's edge at a is the chain's
-            std::vector<label> cells;
-            for (label q : {p, a})
-                for (label c : addr.pointCells[q]) cells.push_back(c);
-            std::sort(cells.begin(), cells.end());
-            cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+            const std::vector<label> cells = cellsOfPoints(addr, p, a);
             if (std::any_of(cells.begin(), cells.end(), [&](label c) { return touched[c]; }))
                 continue;
             // The node point goes where it was, half way, or where the other point was.
@@ -198,6 +194,16 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
         }
     }
     return res;
+}
+
+std::vector<label> cellsOfPoints(const MeshAddressing& addr, label p, label q)
+{
+    std::vector<label> cells;
+    for (label x : {p, q})
+        for (label c : addr.pointCells[x]) cells.push_back(c);
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    return cells;
 }
 
 std::optional<EdgeMerge> mergeEdgeKeepingCells(PolyMesh& mesh, const MeshAddressing& addr,

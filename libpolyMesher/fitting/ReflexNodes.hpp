@@ -62,6 +62,9 @@ ReflexNodeResult openReflexNodes(PolyMesh& mesh, const MeshAddressing& addr, con
                                  MeshFeatureChains& mc, const std::vector<char>& fixed,
                                  const ReflexNodeOptions& options, FittingGeometry& geom);
 
+// The cells round points p and q, ascending, each once (those an edge merge of them changes).
+std::vector<label> cellsOfPoints(const MeshAddressing& addr, label p, label q);
+
 // Merges point removed into point kept (the two ends of a mesh edge) where the cells round
 // them stay valid: kept goes to its own place, half way, or to removed's, the first that keeps
 // each of cells (the cells of both points, ascending) at tet quality min(minTetQuality, its own
