@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
+#include "core/DisjointSets.hpp"
 #include "core/Log.hpp"
 #include "fitting/CellGeometry.hpp"
 #include "fitting/FeatureCaptureSlide.hpp"
@@ -27,15 +28,6 @@
 
 namespace pm
 {
-namespace
-{
-// Root of t in a union-find forest (out of line: inlined, GCC 12 warns falsely).
-[[gnu::noinline]] label rootOf(const std::vector<label>& parent, label t)
-{
-    while (parent[t] != t) t = parent[t];
-    return t;
-}
-} // namespace
 
 SurfaceFeatures surfaceFeatures(const TriSurface& surface, double featureAngle)
 {
@@ -54,13 +46,7 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, const SurfaceEdges& s
     sf.chains = fe.chains;
     // Union-find over triangles: regions joined by a non-feature edge, parts by any edge.
     const label nT = surface.nTriangles();
-    std::vector<label> region(nT), part(nT);
-    for (label t = 0; t < nT; ++t) region[t] = part[t] = t;
-    auto join = [](std::vector<label>& parent, label t0, label t1)
-    {
-        const label a = rootOf(parent, t0), b = rootOf(parent, t1);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    };
+    DisjointSets region(nT), part(nT);
     // fe.edges is the sorted subset of se.edges that are features: walked alongside.
     std::size_t f = 0;
     for (label e = 0; e < se.nEdges(); ++e)
@@ -70,8 +56,8 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, const SurfaceEdges& s
         const label* first = se.facesBegin(e);
         for (const label* it = first + 1; it != se.facesEnd(e); ++it)
         {
-            join(part, *first, *it);
-            if (!feature) join(region, *first, *it);
+            part.join(*first, *it);
+            if (!feature) region.join(*first, *it);
         }
     }
     // SurfaceEdges leaves out the collapsed sides (both ends one point); the triangles with
@@ -86,22 +72,15 @@ SurfaceFeatures surfaceFeatures(const TriSurface& surface, const SurfaceEdges& s
         for (std::size_t i = 1; i < collapsed.size(); ++i)
             if (collapsed[i].first == collapsed[i - 1].first)
             {
-                join(part, collapsed[i - 1].second, collapsed[i].second);
-                join(region, collapsed[i - 1].second, collapsed[i].second);
+                part.join(collapsed[i - 1].second, collapsed[i].second);
+                region.join(collapsed[i - 1].second, collapsed[i].second);
             }
     }
     // Across smooth seams (unwelded vertices, T-junctions) the triangles are one region too.
-    for (const auto& [t0, t1] : fe.seams) join(region, t0, t1);
-    // Roots are the lowest triangle of their set and every other triangle links to a lower
-    // one, so one ascending pass numbers the sets in place (no second array per triangle).
-    auto number = [nT](std::vector<label>& parent, label& nSets)
-    {
-        for (label t = 0; t < nT; ++t) parent[t] = parent[t] == t ? nSets++ : parent[parent[t]];
-    };
-    number(region, sf.nRegions);
-    number(part, sf.nParts);
-    sf.triangleRegion = std::move(region);
-    sf.trianglePart = std::move(part);
+    for (const auto& [t0, t1] : fe.seams) region.join(t0, t1);
+    // Numbered in place (no second array per triangle).
+    sf.triangleRegion = std::move(region).numbers(sf.nRegions);
+    sf.trianglePart = std::move(part).numbers(sf.nParts);
     return sf;
 }
 
@@ -932,8 +911,7 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
             }
         }
         std::sort(edgeFaces.begin(), edgeFaces.end());
-        std::vector<label> parent(nBF);
-        for (label b = 0; b < nBF; ++b) parent[b] = b;
+        DisjointSets faceParts(nBF);
         for (std::size_t i = 0; i + 1 < edgeFaces.size(); ++i)
         {
             const auto [lo, hi, b] = edgeFaces[i];
@@ -941,14 +919,13 @@ FeatureCaptureResult captureFeatures(PolyMesh& mesh, MeshAddressing& addr,
             if (lo != lo2 || hi != hi2) continue;
             if (std::binary_search(chainEdges.begin(), chainEdges.end(), std::make_pair(lo, hi)))
                 continue;
-            const label r1 = rootOf(parent, b), r2 = rootOf(parent, b2);
-            if (r1 != r2) parent[std::max(r1, r2)] = std::min(r1, r2);
+            faceParts.join(b, b2);
         }
         std::map<std::pair<label, label>, label> votes; // (part, region) -> faces
         std::vector<label> part(nBF);
         for (label b = 0; b < nBF; ++b)
         {
-            part[b] = rootOf(parent, b);
+            part[b] = faceParts.find(b);
             ++votes[{part[b], faceRegion[b]}];
         }
         std::vector<label> partRegion(nBF, noLabel), best(nBF, 0);

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <tbb/parallel_for.h>
 
+#include "core/DisjointSets.hpp"
 #include "core/Log.hpp"
 #include "surface/SurfaceEdges.hpp"
 #include "surface/SurfaceSearch.hpp"
@@ -22,33 +23,6 @@ namespace pm
 namespace
 {
 using OMesh = OpenMesh::TriMesh_ArrayKernelT<>;
-
-// Union-find with path halving; the root is the lowest index, so part numbers follow
-// the triangle order.
-struct DisjointSets
-{
-    std::vector<label> parent;
-    explicit DisjointSets(label n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    label find(label x)
-    {
-        while (parent[x] != x) x = parent[x] = parent[parent[x]];
-        return x;
-    }
-    void join(label a, label b)
-    {
-        a = find(a);
-        b = find(b);
-        if (a == b) return;
-        if (a < b) std::swap(a, b);
-        parent[a] = b;
-    }
-    label count()
-    {
-        label n = 0;
-        for (label i = 0; i < static_cast<label>(parent.size()); ++i) n += find(i) == i;
-        return n;
-    }
-};
 
 // Builds OpenMesh's half-edge mesh of the triangles it can take, in triangle order;
 // accepted[t] says whether triangle t got in. OpenMesh refuses a face that would make

@@ -6,18 +6,11 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/DisjointSets.hpp"
 #include "surface/SurfaceEdges.hpp"
 
 namespace pm
 {
-namespace
-{
-label rootOf(std::vector<label>& parent, label t)
-{
-    while (parent[t] != t) t = parent[t] = parent[parent[t]];
-    return t;
-}
-} // namespace
 
 SurfaceParts::SurfaceParts(const TriSurface& surface, const SurfaceSearch& search)
     : SurfaceParts(surface, search, SurfaceEdges(surface))
@@ -29,18 +22,13 @@ SurfaceParts::SurfaceParts(const TriSurface& surface, const SurfaceSearch& searc
     : search_(search), surface_(surface)
 {
     const label nT = surface.nTriangles();
-    trianglePart_.resize(nT);
-    std::iota(trianglePart_.begin(), trianglePart_.end(), label(0));
-    for (label e = 0; e < edges.nEdges(); ++e)
-        for (const label* f = edges.facesBegin(e) + 1; f < edges.facesEnd(e); ++f)
-        {
-            const label a = rootOf(trianglePart_, *edges.facesBegin(e)),
-                        b = rootOf(trianglePart_, *f);
-            if (a != b) trianglePart_[std::max(a, b)] = std::min(a, b);
-        }
-    // Roots are each set's lowest triangle: one ascending pass numbers the parts.
-    for (label t = 0; t < nT; ++t)
-        trianglePart_[t] = trianglePart_[t] == t ? nParts_++ : trianglePart_[trianglePart_[t]];
+    {
+        DisjointSets parts(nT);
+        for (label e = 0; e < edges.nEdges(); ++e)
+            for (const label* f = edges.facesBegin(e) + 1; f < edges.facesEnd(e); ++f)
+                parts.join(*edges.facesBegin(e), *f);
+        trianglePart_ = std::move(parts).numbers(nParts_);
+    }
 
     std::vector<label> nEdges(nParts_, 0), nOpen(nParts_, 0), nTriangles(nParts_, 0);
     for (label e = 0; e < edges.nEdges(); ++e)
