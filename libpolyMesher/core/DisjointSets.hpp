@@ -16,7 +16,13 @@ namespace pm
 class DisjointSets
 {
 public:
-    explicit DisjointSets(label n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+    explicit DisjointSets(label n = 0) { reset(n); }
+    // n singletons again, keeping the room (a set reused in a loop allocates once).
+    void reset(label n)
+    {
+        parent_.resize(n);
+        std::iota(parent_.begin(), parent_.end(), 0);
+    }
 
     label find(label x)
     {

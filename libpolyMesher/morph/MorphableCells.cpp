@@ -7,6 +7,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/DisjointSets.hpp"
 #include "core/Error.hpp"
 
 namespace pm
@@ -66,8 +67,7 @@ public:
             nB += isB_[i];
         }
         if (nB == nN) return Verdict::tooFew; // no internal face at all
-        parent_.resize(nN);
-        std::iota(parent_.begin(), parent_.end(), 0);
+        sets_.reset(nN);
         touchesB_.assign(nN, 0);
         for (auto& tri : tris_)
         {
@@ -79,7 +79,7 @@ public:
                 const label x = ed[0], y = ed[1];
                 if (isB_[x] == isB_[y])
                 {
-                    unite(x, y);
+                    sets_.join(x, y);
                 }
                 else
                 {
@@ -90,7 +90,7 @@ public:
         label rootsB = 0, rootsC = 0, partners = 0;
         for (label i = 0; i < nN; ++i)
         {
-            if (root(i) == i) (isB_[i] ? rootsB : rootsC) += 1;
+            if (sets_.find(i) == i) (isB_[i] ? rootsB : rootsC) += 1;
             if (!isB_[i] && touchesB_[i]) ++partners;
         }
         if (rootsC > 1) return Verdict::severalPieces;
@@ -108,7 +108,7 @@ public:
                     if (tri[0] != i && tri[1] != i && tri[2] != i) continue;
                     for (label x : tri)
                     {
-                        if (isB_[x]) pieces_.push_back(root(x));
+                        if (isB_[x]) pieces_.push_back(sets_.find(x));
                     }
                 }
                 std::sort(pieces_.begin(), pieces_.end());
@@ -128,23 +128,12 @@ public:
     }
 
 private:
-    label root(label k)
-    {
-        while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
-        return k;
-    }
-    void unite(label a, label b)
-    {
-        a = root(a);
-        b = root(b);
-        if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-    }
-
     const TetMesh& tm_;
     const std::vector<label>& vtStart_;
     const std::vector<label>& vt_;
     const std::vector<char>& noCell_;
-    std::vector<label> nbrs_, parent_, pieces_;
+    std::vector<label> nbrs_, pieces_;
+    DisjointSets sets_; // the link's vertices joined by its triangles' edges
     std::vector<char> isB_, touchesB_;
     std::vector<std::array<label, 3>> tris_;
 };

@@ -13,6 +13,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "core/DisjointSets.hpp"
 #include "core/Error.hpp"
 #include "core/Log.hpp"
 #include "surface/SurfaceSearch.hpp"
@@ -71,29 +72,6 @@ double distanceToPolygon(double s, double r, const std::array<std::array<double,
     }
     return inside ? 0.0 : best;
 }
-
-struct UnionFind
-{
-    std::vector<label> parent;
-    explicit UnionFind(label n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-    label find(label a)
-    {
-        while (parent[a] != a)
-        {
-            parent[a] = parent[parent[a]];
-            a = parent[a];
-        }
-        return a;
-    }
-    void unite(label a, label b)
-    {
-        a = find(a);
-        b = find(b);
-        if (a == b) return;
-        if (a < b) std::swap(a, b);
-        parent[a] = b; // the smaller index is the root: deterministic
-    }
-};
 
 bool regexMatch(const std::string& pattern, const std::string& name)
 {
@@ -822,7 +800,7 @@ label Octree::classify(bool verbose)
                         faceNb[6 * a + f] = findLeaf(c.level, i, j, k, label(a));
                     }
                 });
-    UnionFind uf(static_cast<label>(n));
+    DisjointSets uf(static_cast<label>(n));
     for (std::size_t a = 0; a < n; ++a)
     {
         if (state_[a] & wallBit) continue;
@@ -830,7 +808,7 @@ label Octree::classify(bool verbose)
         {
             const label b = faceNb[6 * a + f];
             if (b != noLabel && !(state_[b] & wallBit) && coords_[b].level <= coords_[a].level)
-                uf.unite(label(a), b);
+                uf.join(label(a), b);
         }
     }
     // Components numbered in order of their first leaf.
@@ -1059,12 +1037,12 @@ label Octree::classify(bool verbose)
                 }
             front.swap(next);
         }
-        UnionFind meet(static_cast<label>(n));
+        DisjointSets meet(static_cast<label>(n));
         std::vector<char> atMeeting(n, 0);
         for (const auto& [a, b] : links)
-            if (side[a] * side[b] < 0) atMeeting[a] = atMeeting[b] = 1, meet.unite(a, b);
+            if (side[a] * side[b] < 0) atMeeting[a] = atMeeting[b] = 1, meet.join(a, b);
         for (const auto& [a, b] : links)
-            if (atMeeting[a] && atMeeting[b]) meet.unite(a, b);
+            if (atMeeting[a] && atMeeting[b]) meet.join(a, b);
         struct Cluster
         {
             label root = noLabel, nLeaves = 0;
